@@ -1,0 +1,1 @@
+//! sandslug case crate.
