@@ -1,1 +1,26 @@
-//! sandslug dem crate.
+//! sandslug's 2D discrete element engine: identical discs with the contact law of Pingle, Fleck,
+//! Wadley & Deshpande (2012), Eqs. 1–5 (Hookean normal spring and dashpot, tangential spring with
+//! Coulomb friction and history, disc spin), velocity Verlet, a cell-sorted Verlet list, plane
+//! walls and a free or fixed target. No I/O: the engine never reads files, the environment or
+//! the clock.
+//!
+//! Units are SI throughout. The column moves in −x2 towards the target at x2 = x_t.
+
+pub mod boundary;
+pub mod contact;
+pub mod error;
+pub mod integrate;
+pub mod math;
+pub mod neighbor;
+pub mod pairs;
+pub mod particles;
+pub mod step;
+pub mod world;
+
+pub use boundary::{Lateral, Target, TargetKind};
+pub use contact::{ContactModel, ContactSpec};
+pub use error::DemError;
+pub use math::{Vec2, DIM};
+pub use particles::{Disc, Particles};
+pub use step::Pipeline;
+pub use world::{Impulses, Surface, World, WorldSpec};

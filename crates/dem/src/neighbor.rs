@@ -1,0 +1,317 @@
+//! Cell grid and Verlet neighbour list with a skin.
+//!
+//! At each rebuild the discs are binned on a uniform grid of cells no smaller than the list
+//! cutoff D + skin, re-sorted by cell (so neighbours sit close in memory), and a *full* list is
+//! built: every pair within the cutoff appears under both discs. Each entry carries the pair's
+//! tangential history ξ; the two copies of a pair evolve bit-for-bit identically because the
+//! contact kernel is exactly antisymmetric (see [`crate::contact::ContactModel::force`]), which
+//! lets every disc sum its own forces in a fixed order with no write conflicts: the force pass is
+//! parallel over fixed chunks of discs and deterministic for any number of threads.
+//!
+//! The list is valid while no disc has moved more than skin/2 since the rebuild (and the target
+//! no more than skin/2), so no pair closer than D can be missing.
+
+use crate::contact::history;
+use crate::error::DemError;
+use crate::particles::{Particles, PermuteScratch};
+use rayon::prelude::*;
+
+/// Discs per chunk of the parallel loops. Fixed (never derived from the thread count), so the
+/// work decomposition and every reduction order are the same on any number of threads.
+pub const CHUNK: usize = 1024;
+
+/// The neighbour entries of one chunk of consecutive discs (CSR layout).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ListChunk {
+    /// `start[k]..start[k+1]` are the entries of the chunk's k-th disc.
+    pub start: Vec<u32>,
+    /// Array index of the neighbour.
+    pub nbr: Vec<u32>,
+    /// Tangential history ξ of the pair [m]; 0 when not in contact.
+    pub xi: Vec<f64>,
+}
+
+/// The uniform binning grid of the last rebuild.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Grid {
+    /// Lower-left corner [m].
+    pub x0: f64,
+    /// Lower-left corner [m].
+    pub y0: f64,
+    /// Cell width [m].
+    pub cw: f64,
+    /// Cell height [m].
+    pub ch: f64,
+    /// Cells across.
+    pub nx: usize,
+    /// Cells along the column.
+    pub ny: usize,
+    /// Periodic in x1 with this period [m].
+    pub period: Option<f64>,
+}
+
+impl Grid {
+    #[inline(always)]
+    fn cell_xy(&self, x: f64, y: f64) -> (usize, usize) {
+        let cx = ((x - self.x0) / self.cw).floor();
+        let cy = ((y - self.y0) / self.ch).floor();
+        let cx = (cx.max(0.0) as usize).min(self.nx - 1);
+        let cy = (cy.max(0.0) as usize).min(self.ny - 1);
+        (cx, cy)
+    }
+}
+
+/// Verlet list, binning grid and the scratch buffers of rebuilding.
+#[derive(Clone, Debug, Default)]
+pub struct NeighborList {
+    /// Skin added to the contact distance D [m].
+    pub skin: f64,
+    /// Disc diameter D [m].
+    pub diameter: f64,
+    /// Per-chunk entries, current.
+    pub chunks: Vec<ListChunk>,
+    /// Grid of the last rebuild.
+    pub grid: Grid,
+    /// Number of rebuilds so far.
+    pub builds: u64,
+    spare: Vec<ListChunk>,
+    cell_start: Vec<u32>,
+    cell_of: Vec<u32>,
+    perm: Vec<u32>,
+    old_ids: Vec<u32>,
+    permute: PermuteScratch,
+}
+
+impl NeighborList {
+    /// An empty list for discs of diameter `diameter` [m] with skin `skin` [m].
+    pub fn new(diameter: f64, skin: f64) -> Result<Self, DemError> {
+        if !(skin.is_finite() && skin > 0.0 && skin <= 2.0 * diameter) {
+            return Err(DemError::BadParameter {
+                name: "neighbor skin",
+                value: skin / diameter,
+                allowed: "(0, 2] diameters",
+            });
+        }
+        Ok(NeighborList {
+            skin,
+            diameter,
+            ..Default::default()
+        })
+    }
+
+    /// List cutoff D + skin [m].
+    pub fn cutoff(&self) -> f64 {
+        self.diameter + self.skin
+    }
+
+    /// Re-bin, re-sort the particles by cell and rebuild the list, carrying each pair's
+    /// tangential history across by stable id. `period` is the lateral period for periodic
+    /// sides (positions are wrapped into [0, period) first).
+    pub fn rebuild(&mut self, p: &mut Particles, period: Option<f64>) -> Result<(), DemError> {
+        let n = p.n_local;
+        if let Some(w) = period {
+            for x in p.x.iter_mut() {
+                *x = x.rem_euclid(w);
+            }
+        }
+        self.grid = self.make_grid(p, period)?;
+        self.sort(p);
+        self.build_lists(p);
+        p.x_ref.copy_from_slice(&p.x);
+        p.y_ref.copy_from_slice(&p.y);
+        debug_assert_eq!(n, p.n_local);
+        self.builds += 1;
+        Ok(())
+    }
+
+    fn make_grid(&self, p: &Particles, period: Option<f64>) -> Result<Grid, DemError> {
+        let n = p.n_local;
+        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for i in 0..n {
+            xmin = xmin.min(p.x[i]);
+            xmax = xmax.max(p.x[i]);
+            ymin = ymin.min(p.y[i]);
+            ymax = ymax.max(p.y[i]);
+        }
+        if n == 0 {
+            (xmin, xmax, ymin, ymax) = (0.0, 0.0, 0.0, 0.0);
+        }
+        if !(xmin.is_finite() && xmax.is_finite() && ymin.is_finite() && ymax.is_finite()) {
+            return Err(DemError::Setup(
+                "non-finite particle position at neighbour rebuild".into(),
+            ));
+        }
+        let c = self.cutoff();
+        // Cap the number of cells at a few per disc so a stray disc far away cannot blow up
+        // memory: cells only grow (still correct, just more candidate pairs).
+        let max_cells = (4 * n).max(64) as f64;
+        let span_x = period.unwrap_or(xmax - xmin).max(c);
+        let span_y = (ymax - ymin).max(c);
+        let mut cell = c;
+        let cells = (span_x / cell).floor().max(1.0) * (span_y / cell).floor().max(1.0);
+        if cells > max_cells {
+            cell *= (cells / max_cells).sqrt();
+        }
+        let nx = ((span_x / cell).floor() as usize).max(1);
+        let ny = ((span_y / cell).floor() as usize).max(1);
+        if let Some(w) = period {
+            if nx < 3 {
+                return Err(DemError::Setup(format!(
+                    "a periodic column must be at least 3 neighbour cells wide: W = {:.3} D < {:.3} D",
+                    w / self.diameter,
+                    3.0 * c / self.diameter
+                )));
+            }
+            Ok(Grid {
+                x0: 0.0,
+                y0: ymin,
+                cw: w / nx as f64,
+                ch: span_y / ny as f64,
+                nx,
+                ny,
+                period,
+            })
+        } else {
+            Ok(Grid {
+                x0: xmin,
+                y0: ymin,
+                cw: span_x / nx as f64,
+                ch: span_y / ny as f64,
+                nx,
+                ny,
+                period,
+            })
+        }
+    }
+
+    /// Counting sort by cell (stable, so deterministic), then permute every particle array.
+    fn sort(&mut self, p: &mut Particles) {
+        let n = p.n_local;
+        let g = self.grid;
+        let ncell = g.nx * g.ny;
+        self.cell_of.clear();
+        self.cell_of.extend((0..n).map(|i| {
+            let (cx, cy) = g.cell_xy(p.x[i], p.y[i]);
+            (cy * g.nx + cx) as u32
+        }));
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.perm.clear();
+        self.perm.resize(n, 0);
+        // Fill using cell_start as running cursors, then restore it.
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut self.cell_start[c as usize];
+            self.perm[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        for c in (1..=ncell).rev() {
+            self.cell_start[c] = self.cell_start[c - 1];
+        }
+        self.cell_start[0] = 0;
+        self.old_ids.clear();
+        self.old_ids.extend_from_slice(&p.id);
+        p.permute(&self.perm, &mut self.permute);
+    }
+
+    fn build_lists(&mut self, p: &Particles) {
+        let n = p.n_local;
+        let nchunks = n.div_ceil(CHUNK);
+        std::mem::swap(&mut self.chunks, &mut self.spare);
+        self.chunks.resize_with(nchunks, ListChunk::default);
+        let g = self.grid;
+        let cut2 = self.cutoff() * self.cutoff();
+        let cell_start = &self.cell_start;
+        let carry = history::Carry {
+            old: &self.spare,
+            old_ids: &self.old_ids,
+            perm: &self.perm,
+        };
+        let (x, y, id) = (&p.x, &p.y, &p.id);
+        self.chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                let lo = c * CHUNK;
+                let hi = (lo + CHUNK).min(n);
+                chunk.start.clear();
+                chunk.nbr.clear();
+                chunk.xi.clear();
+                chunk.start.push(0);
+                for i in lo..hi {
+                    let (xi, yi) = (x[i], y[i]);
+                    let (cx, cy) = g.cell_xy(xi, yi);
+                    let old_i = carry.perm[i] as usize;
+                    for dy in -1i64..=1 {
+                        let ny = cy as i64 + dy;
+                        if ny < 0 || ny >= g.ny as i64 {
+                            continue;
+                        }
+                        for dx in -1i64..=1 {
+                            let mut nx = cx as i64 + dx;
+                            if g.period.is_some() {
+                                nx = nx.rem_euclid(g.nx as i64);
+                            } else if nx < 0 || nx >= g.nx as i64 {
+                                continue;
+                            }
+                            let cell = ny as usize * g.nx + nx as usize;
+                            let (a, b) = (cell_start[cell] as usize, cell_start[cell + 1] as usize);
+                            for j in a..b {
+                                if j == i {
+                                    continue;
+                                }
+                                let mut ddx = x[j] - xi;
+                                if let Some(w) = g.period {
+                                    ddx = min_image(ddx, w);
+                                }
+                                let ddy = y[j] - yi;
+                                if ddx * ddx + ddy * ddy < cut2 {
+                                    chunk.nbr.push(j as u32);
+                                    chunk.xi.push(carry.lookup(old_i, id[j]));
+                                }
+                            }
+                        }
+                    }
+                    chunk.start.push(chunk.nbr.len() as u32);
+                }
+            });
+    }
+
+    /// Number of list entries (each pair counted twice).
+    pub fn entries(&self) -> usize {
+        self.chunks.iter().map(|c| c.nbr.len()).sum()
+    }
+
+    /// Heap bytes held by the list and its scratch buffers.
+    pub fn heap_bytes(&self) -> usize {
+        let lists = |v: &Vec<ListChunk>| -> usize {
+            v.iter()
+                .map(|c| c.start.capacity() * 4 + c.nbr.capacity() * 4 + c.xi.capacity() * 8)
+                .sum()
+        };
+        lists(&self.chunks)
+            + lists(&self.spare)
+            + (self.cell_start.capacity()
+                + self.cell_of.capacity()
+                + self.perm.capacity()
+                + self.old_ids.capacity())
+                * 4
+    }
+}
+
+/// Minimum-image separation for a period `w` [m]; exactly antisymmetric in its argument.
+#[inline(always)]
+pub fn min_image(d: f64, w: f64) -> f64 {
+    if d > 0.5 * w {
+        d - w
+    } else if d < -0.5 * w {
+        d + w
+    } else {
+        d
+    }
+}

@@ -1,0 +1,155 @@
+//! The particle store: structure of arrays in f64, one entry per disc, with stable ids.
+//!
+//! Array indices change whenever the store is re-sorted by cell at a neighbour rebuild; the
+//! `id` of a disc never changes and is what contact history, outputs and checkpoints key on.
+//! Entries `0..n_local` are owned discs; entries `n_local..len()` are reserved for ghost copies
+//! (periodic images or, later, discs owned by another MPI rank). The engine currently keeps no
+//! ghosts (`n_local == len()`): periodic sides use the minimum-image convention instead.
+
+use crate::math::Vec2;
+
+/// Number of plane walls a disc can touch: the target, the left and the right side wall.
+pub const N_WALLS: usize = 3;
+/// Index of the target in [`Particles::wall_xi`].
+pub const WALL_TARGET: usize = 0;
+/// Index of the side wall at x1 = 0.
+pub const WALL_LEFT: usize = 1;
+/// Index of the side wall at x1 = W.
+pub const WALL_RIGHT: usize = 2;
+
+/// Disc properties shared by every particle (the paper's discs are identical).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disc {
+    /// Diameter D [m].
+    pub diameter: f64,
+    /// Out-of-plane thickness b [m].
+    pub thickness: f64,
+    /// Solid density ρ_s [kg/m³].
+    pub density: f64,
+}
+
+impl Disc {
+    /// Mass m_p = ρ_s·(πD²/4)·b [kg].
+    pub fn mass(&self) -> f64 {
+        self.density * std::f64::consts::FRAC_PI_4 * self.diameter * self.diameter * self.thickness
+    }
+    /// Moment of inertia of a solid disc I_p = m_p D²/8 [kg·m²].
+    pub fn inertia(&self) -> f64 {
+        self.mass() * self.diameter * self.diameter / 8.0
+    }
+    /// Radius D/2 [m].
+    pub fn radius(&self) -> f64 {
+        0.5 * self.diameter
+    }
+}
+
+/// Structure-of-arrays particle state.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Particles {
+    /// Stable ids, unique.
+    pub id: Vec<u32>,
+    /// x1 positions [m].
+    pub x: Vec<f64>,
+    /// x2 positions [m].
+    pub y: Vec<f64>,
+    /// x1 velocities [m/s].
+    pub vx: Vec<f64>,
+    /// x2 velocities [m/s].
+    pub vy: Vec<f64>,
+    /// Spins about ẑ [rad/s].
+    pub omega: Vec<f64>,
+    /// x1 forces of the current step [N].
+    pub fx: Vec<f64>,
+    /// x2 forces [N].
+    pub fy: Vec<f64>,
+    /// Torques about ẑ [N·m].
+    pub tq: Vec<f64>,
+    /// Tangential history of each disc's contact with each wall [m] (0 when not in contact).
+    pub wall_xi: Vec<[f64; N_WALLS]>,
+    /// x1 positions at the last neighbour rebuild [m].
+    pub x_ref: Vec<f64>,
+    /// x2 positions at the last neighbour rebuild [m].
+    pub y_ref: Vec<f64>,
+    /// Number of owned discs; the rest are ghosts.
+    pub n_local: usize,
+}
+
+impl Particles {
+    /// A store of owned discs at the given positions and velocities, ids 0..n, no spin.
+    pub fn new(pos: &[Vec2], vel: &[Vec2]) -> Self {
+        let n = pos.len();
+        assert_eq!(n, vel.len(), "one velocity per position");
+        Particles {
+            id: (0..n as u32).collect(),
+            x: pos.iter().map(|p| p.x).collect(),
+            y: pos.iter().map(|p| p.y).collect(),
+            vx: vel.iter().map(|v| v.x).collect(),
+            vy: vel.iter().map(|v| v.y).collect(),
+            omega: vec![0.0; n],
+            fx: vec![0.0; n],
+            fy: vec![0.0; n],
+            tq: vec![0.0; n],
+            wall_xi: vec![[0.0; N_WALLS]; n],
+            x_ref: pos.iter().map(|p| p.x).collect(),
+            y_ref: pos.iter().map(|p| p.y).collect(),
+            n_local: n,
+        }
+    }
+
+    /// Total number of entries (owned + ghosts).
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when the store holds no disc.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Position of entry `i` [m].
+    pub fn pos(&self, i: usize) -> Vec2 {
+        Vec2::new(self.x[i], self.y[i])
+    }
+
+    /// Velocity of entry `i` [m/s].
+    pub fn vel(&self, i: usize) -> Vec2 {
+        Vec2::new(self.vx[i], self.vy[i])
+    }
+
+    /// Reorder every per-disc array so that new entry `k` is old entry `perm[k]`.
+    /// `scratch` is reused between calls so re-sorting allocates nothing once warm.
+    pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
+        debug_assert_eq!(perm.len(), self.len());
+        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+            tmp.clear();
+            tmp.extend(perm.iter().map(|&p| v[p as usize]));
+            std::mem::swap(v, tmp);
+        }
+        let s = scratch;
+        apply(&mut self.x, perm, &mut s.f);
+        apply(&mut self.y, perm, &mut s.f);
+        apply(&mut self.vx, perm, &mut s.f);
+        apply(&mut self.vy, perm, &mut s.f);
+        apply(&mut self.omega, perm, &mut s.f);
+        apply(&mut self.fx, perm, &mut s.f);
+        apply(&mut self.fy, perm, &mut s.f);
+        apply(&mut self.tq, perm, &mut s.f);
+        apply(&mut self.x_ref, perm, &mut s.f);
+        apply(&mut self.y_ref, perm, &mut s.f);
+        apply(&mut self.wall_xi, perm, &mut s.w);
+        apply(&mut self.id, perm, &mut s.u);
+    }
+
+    /// Index of the disc with stable id `id`, if present (linear search; for tests and tools).
+    pub fn index_of(&self, id: u32) -> Option<usize> {
+        self.id.iter().position(|&v| v == id)
+    }
+}
+
+/// Reusable buffers for [`Particles::permute`].
+#[derive(Clone, Debug, Default)]
+pub struct PermuteScratch {
+    f: Vec<f64>,
+    w: Vec<[f64; N_WALLS]>,
+    u: Vec<u32>,
+}

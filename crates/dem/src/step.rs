@@ -1,0 +1,176 @@
+//! The time step, in order. [`Pipeline::step`] is the whole algorithm on one screen; the
+//! pipeline owns only scratch buffers, the state is the [`World`] it borrows.
+
+use crate::error::DemError;
+use crate::integrate;
+use crate::pairs::{pair_forces, PairStat};
+use crate::particles::Particles;
+use crate::world::World;
+
+/// Scratch buffers of the step; holds no simulation state.
+#[derive(Clone, Debug, Default)]
+pub struct Pipeline {
+    pair_stats: Vec<PairStat>,
+    /// Wall-clock-free work counters (rebuilds are also counted in the neighbour list).
+    pub counters: Counters,
+}
+
+/// What the pipeline did, for diagnostics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Steps taken by this pipeline.
+    pub steps: u64,
+    /// Neighbour rebuilds triggered by this pipeline.
+    pub rebuilds: u64,
+}
+
+impl Pipeline {
+    /// A pipeline with empty scratch.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Build the neighbour list and evaluate the forces of the current state. Called by
+    /// [`Pipeline::step`] on a world that has never been stepped.
+    pub fn prepare(&mut self, w: &mut World) -> Result<(), DemError> {
+        self.rebuild(w)?;
+        self.forces(w)
+    }
+
+    /// Advance the world by one time step Δt (velocity Verlet).
+    pub fn step(&mut self, w: &mut World) -> Result<(), DemError> {
+        if w.neighbors.builds == 0 {
+            self.prepare(w)?;
+        }
+        let dt = w.dt;
+        let h = 0.5 * dt;
+        let (hm, hi) = (h / w.mass, h / w.inertia);
+
+        // 1. Half kick with the old forces, drift; the target likewise.
+        let drift = integrate::kick_drift(&mut w.particles, hm, hi, dt);
+        if let Some(i) = drift.non_finite {
+            let p = &w.particles;
+            return Err(DemError::NonFinite {
+                step: w.step,
+                id: p.id[i],
+                x: p.x[i],
+                y: p.y[i],
+            });
+        }
+        w.impulses.target -= h * w.target.force;
+        w.impulses.side -= h * w.side_force;
+        w.target.kick(h);
+        w.target.drift(dt);
+
+        // 2. Rebuild the neighbour list once a disc (or the target) has used up half the skin.
+        let half_skin = 0.5 * w.neighbors.skin;
+        if drift.max_disp2.sqrt() > half_skin || (w.target.y - w.target.y_ref).abs() > half_skin {
+            self.rebuild(w)?;
+        }
+
+        // 3. Forces: disc–disc, then the planes; guards on the result.
+        self.forces(w)?;
+
+        // 4. Half kick with the new forces.
+        integrate::kick(&mut w.particles, hm, hi);
+        w.target.kick(h);
+        w.impulses.target -= h * w.target.force;
+        w.impulses.side -= h * w.side_force;
+
+        w.time = (w.step + 1) as f64 * dt;
+        w.step += 1;
+        self.counters.steps += 1;
+        Ok(())
+    }
+
+    fn rebuild(&mut self, w: &mut World) -> Result<(), DemError> {
+        let period = w.walls.lateral.period();
+        w.neighbors.rebuild(&mut w.particles, period)?;
+        check_escape(w)?;
+        w.walls
+            .rebuild(&w.particles, &w.target, w.disc.radius(), w.neighbors.skin);
+        w.target.y_ref = w.target.y;
+        self.counters.rebuilds += 1;
+        Ok(())
+    }
+
+    fn forces(&mut self, w: &mut World) -> Result<(), DemError> {
+        let d = w.disc.diameter;
+        let period = w.walls.lateral.period();
+        pair_forces(
+            &mut w.particles,
+            &mut w.neighbors.chunks,
+            &w.pair,
+            d,
+            period,
+            w.dt,
+            &mut self.pair_stats,
+        );
+        let wf = w
+            .walls
+            .apply(&mut w.particles, &w.target, w.disc.radius(), w.dt);
+        w.target.force = wf.target_fy;
+        w.side_force = wf.side_fy;
+        w.target_contacts = wf.target_contacts;
+        let limit = w.max_overlap_fraction * d;
+        let mut pairs = 0u64;
+        let mut worst = PairStat::default();
+        for s in &self.pair_stats {
+            pairs += s.contacts;
+            if s.max_overlap > worst.max_overlap {
+                worst = *s;
+            }
+        }
+        w.pair_contacts = pairs / 2;
+        let p: &Particles = &w.particles;
+        if worst.max_overlap > limit {
+            let (i, j) = (worst.at.0 as usize, worst.at.1 as usize);
+            return Err(DemError::Overlap {
+                step: w.step,
+                id: p.id[i],
+                other: format!("disc {}", p.id[j]),
+                overlap_over_d: worst.max_overlap / d,
+                limit: w.max_overlap_fraction,
+            });
+        }
+        if wf.max_overlap.0 > limit {
+            let i = wf.max_overlap.1;
+            return Err(DemError::Overlap {
+                step: w.step,
+                id: p.id[i],
+                other: "a wall or the target".into(),
+                overlap_over_d: wf.max_overlap.0 / d,
+                limit: w.max_overlap_fraction,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A disc whose centre has crossed a plane it should be held back by.
+fn check_escape(w: &World) -> Result<(), DemError> {
+    use crate::boundary::Lateral;
+    let p = &w.particles;
+    let yt = w.target.y;
+    let width = match w.walls.lateral {
+        Lateral::Walls { width } => Some(width),
+        _ => None,
+    };
+    for i in 0..p.n_local {
+        let through = if p.y[i] < yt {
+            "the target"
+        } else if width.is_some_and(|wd| p.x[i] < 0.0 || p.x[i] > wd) {
+            "a side wall"
+        } else {
+            continue;
+        };
+        return Err(DemError::Escaped {
+            step: w.step,
+            id: p.id[i],
+            x: p.x[i],
+            y: p.y[i],
+            through,
+        });
+    }
+    Ok(())
+}

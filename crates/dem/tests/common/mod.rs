@@ -1,0 +1,70 @@
+//! Shared set-up for the engine tests: the paper's reference disc and contact law.
+#![allow(dead_code)]
+
+use dem::*;
+
+pub const D: f64 = 2e-4;
+pub const KN: f64 = 7.3e6;
+
+pub fn disc() -> Disc {
+    Disc {
+        diameter: D,
+        thickness: 1e-3,
+        density: 2700.0,
+    }
+}
+
+pub fn spec(pos: Vec<Vec2>, vel: Vec<Vec2>, e: f64, mu: f64, lateral: Lateral) -> WorldSpec {
+    let s = Surface {
+        restitution: e,
+        friction: mu,
+    };
+    let pair = ContactModel::new(ContactSpec {
+        kn: KN,
+        ks: KN * 2.0 / 7.0,
+        restitution: e,
+        friction: mu,
+        m_eff: disc().mass() / 2.0,
+    })
+    .unwrap();
+    WorldSpec {
+        disc: disc(),
+        kn: KN,
+        ks: KN * 2.0 / 7.0,
+        pair: s,
+        target: s,
+        side: s,
+        lateral,
+        target_kind: TargetKind::Fixed,
+        dt: pair.collision_time() / 10.0,
+        skin: 0.4 * D,
+        positions: pos,
+        velocities: vel,
+        max_overlap_fraction: 0.2,
+    }
+}
+
+/// A random non-touching box of discs (simple rejection sampling; small n only), velocities
+/// uniform in [-v, v]², zero mean.
+pub fn random_box(n: usize, w: f64, h: f64, v: f64, seed: u64) -> (Vec<Vec2>, Vec<Vec2>) {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let mut pos: Vec<Vec2> = Vec::new();
+    while pos.len() < n {
+        let p = Vec2::new(
+            rng.random_range(0.6 * D..w - 0.6 * D),
+            rng.random_range(0.6 * D..h - 0.6 * D),
+        );
+        if pos.iter().all(|q| (*q - p).norm2() > 1.0001 * D * D) {
+            pos.push(p);
+        }
+    }
+    let mut vel: Vec<Vec2> = (0..n)
+        .map(|_| Vec2::new(rng.random_range(-v..v), rng.random_range(-v..v)))
+        .collect();
+    let mean = vel.iter().fold(Vec2::ZERO, |a, b| a + *b) * (1.0 / n as f64);
+    for u in vel.iter_mut() {
+        *u -= mean;
+    }
+    (pos, vel)
+}

@@ -1,0 +1,75 @@
+//! Contact history survives neighbour rebuilds and the re-sorting of the particle store.
+
+mod common;
+use common::*;
+use dem::*;
+
+fn run(skin_d: f64, period: bool) -> (World, u64) {
+    let (pos, vel) = random_box(300, 20.0 * D, 30.0 * D, 3.0, 11);
+    // Everyone falls onto the target too, so wall histories are exercised.
+    let vel: Vec<Vec2> = vel.into_iter().map(|v| v + Vec2::new(0.0, -20.0)).collect();
+    let lateral = if period {
+        Lateral::Periodic { width: 20.0 * D }
+    } else {
+        Lateral::Walls { width: 20.0 * D }
+    };
+    let mut s = spec(pos, vel, 0.8, 0.7, lateral);
+    s.skin = skin_d * D;
+    let mut w = World::new(s).unwrap();
+    let mut pipe = Pipeline::new();
+    let mut contacts = 0;
+    for _ in 0..3000 {
+        pipe.step(&mut w).unwrap();
+        contacts += w.pair_contacts;
+    }
+    assert!(
+        contacts > 20_000,
+        "the test needs lasting frictional contacts: {contacts}"
+    );
+    let rebuilds = w.neighbors.builds;
+    (w, rebuilds)
+}
+
+fn by_id(w: &World) -> Vec<(f64, f64, f64)> {
+    let p = &w.particles;
+    let mut v: Vec<(u32, f64, f64, f64)> = (0..p.n_local)
+        .map(|i| (p.id[i], p.x[i], p.y[i], p.omega[i]))
+        .collect();
+    v.sort_by_key(|a| a.0);
+    v.into_iter().map(|a| (a.1, a.2, a.3)).collect()
+}
+
+#[test]
+fn doubling_the_skin_gives_the_same_trajectory_to_round_off() {
+    for period in [false, true] {
+        let (a, ra) = run(0.2, period);
+        let (b, rb) = run(0.4, period);
+        assert!(
+            ra > rb + 10,
+            "the runs must rebuild at different times: {ra} vs {rb}"
+        );
+        let (pa, pb) = (by_id(&a), by_id(&b));
+        let mut worst: f64 = 0.0;
+        let mut wworst: f64 = 0.0;
+        for (u, v) in pa.iter().zip(&pb) {
+            let mut dx = u.0 - v.0;
+            if period {
+                dx = dem::neighbor::min_image(dx, 20.0 * D);
+            }
+            worst = worst.max(dx.abs()).max((u.1 - v.1).abs());
+            wworst = wworst.max((u.2 - v.2).abs());
+        }
+        // Rounding differences only (summation order, and the periodic wrap x ± W), amplified by
+        // the chaotic collisions; a lost history would move discs by ~1e-2 D.
+        assert!(
+            worst < 1e-5 * D,
+            "periodic {period}: position difference {:e} D",
+            worst / D
+        );
+        // Spins reach v/R ≈ 2e5 rad/s here.
+        assert!(
+            wworst < 1e-4 * 20.0 / (0.5 * D),
+            "spin difference {wworst:e} rad/s"
+        );
+    }
+}
