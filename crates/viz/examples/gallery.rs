@@ -7,8 +7,9 @@ use std::path::PathBuf;
 
 use viz::plot::Marker;
 use viz::{
-    line_figure, report_html, snapshot_png, Colormap, Figure, FigureRef, LegendPosition, Report,
-    Series, Snapshot, Style, SummaryRow,
+    dump_text, line_figure, pvd_bytes, report_html, snapshot_png, vtp_target_bytes, vtu_bytes,
+    Colormap, DumpBox, DumpParticles, Figure, FigureRef, LegendPosition, Report, Series, Snapshot,
+    Style, SummaryRow, VtuParticles,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -92,6 +93,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(
         out.join("figures/snapshot_viridis.png"),
         snapshot_png(&snap)?,
+    )?;
+
+    // ParaView and LAMMPS files of the same particles (velocities made up).
+    let vx: Vec<f64> = x.iter().map(|x| (x * 1e4).sin()).collect();
+    let vy: Vec<f64> = v.iter().map(|v| -500.0 * v).collect();
+    let spin: Vec<f64> = y.iter().map(|y| (y * 1e3).cos() * 1e4).collect();
+    let id: Vec<u64> = (1..=n as u64).collect();
+    let p = VtuParticles {
+        x: &x,
+        y: &y,
+        diameter: d,
+        vx: &vx,
+        vy: &vy,
+        spin: &spin,
+        id: &id,
+    };
+    std::fs::write(out.join("particles_000000.vtu"), vtu_bytes(&p)?)?;
+    std::fs::write(out.join("target.vtp"), vtp_target_bytes(0.0, 0.0, w)?)?;
+    std::fs::write(
+        out.join("particles.pvd"),
+        pvd_bytes(&[(0.0, "particles_000000.vtu")])?,
+    )?;
+    let dp = DumpParticles {
+        ids: &id,
+        x: &x,
+        y: &y,
+        vx: &vx,
+        vy: &vy,
+        radius: d / 2.0,
+    };
+    std::fs::write(
+        out.join("particles.dump"),
+        dump_text(0, &DumpBox::plane((0.0, w), (0.0, h), d), &dp)?,
     )?;
 
     let report = Report {

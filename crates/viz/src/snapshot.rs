@@ -28,6 +28,7 @@ pub const TARGET_COLOUR: Rgb = [55, 55, 60];
 pub const BACKGROUND: Rgb = [255, 255, 255];
 const MARGIN: u32 = 14;
 const TITLE_H: u32 = 40;
+const TITLE_PX: u32 = 20;
 const BAR_GAP: u32 = 18;
 const BAR_W: u32 = 22;
 const BAR_MIN_H: u32 = 160;
@@ -230,7 +231,8 @@ fn rasterise(s: &Snapshot) -> Result<(Vec<u8>, SnapshotLayout), VizError> {
     let strip_w = BAR_GAP + (BAR_W + TICK_LABEL_W).max(label_w + 4) + MARGIN;
     let bar_h = ph.clamp(BAR_MIN_H, BAR_MAX_H);
     let body_h = ph.max(bar_h + LABEL_H);
-    let (w, h) = (MARGIN + pw + strip_w, top + body_h + MARGIN);
+    let title_w = text_width(s.title, TITLE_PX) + 2 * MARGIN;
+    let (w, h) = ((MARGIN + pw + strip_w).max(title_w), top + body_h + MARGIN);
     let (ox, oy) = (MARGIN, top);
     let bar = (ox + pw + BAR_GAP, oy + LABEL_H, BAR_W, bar_h);
 
@@ -299,14 +301,15 @@ fn draw_text(buf: &mut [u8], s: &Snapshot, l: &SnapshotLayout) -> Result<(), Viz
             .pos(Pos::new(h, v))
     };
     if !s.title.is_empty() {
-        let centre = (ox + pw / 2) as i32;
-        let title_style = style(20, HPos::Center, VPos::Center);
-        root.draw(&Text::new(
-            s.title,
-            (centre.max(4), (oy / 2) as i32),
-            title_style,
-        ))
-        .map_err(draw_err)?;
+        // centred over the panel unless that would push it off the image
+        let half = text_width(s.title, TITLE_PX) / 2;
+        let centre = (ox + pw / 2).clamp(
+            half + MARGIN,
+            (w - half).saturating_sub(MARGIN).max(half + MARGIN),
+        ) as i32;
+        let title_style = style(TITLE_PX, HPos::Center, VPos::Center);
+        root.draw(&Text::new(s.title, (centre, (oy / 2) as i32), title_style))
+            .map_err(draw_err)?;
     }
     if !s.colorbar_label.is_empty() {
         let label_style = style(17, HPos::Left, VPos::Center);

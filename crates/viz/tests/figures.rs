@@ -187,3 +187,33 @@ fn snapshot_png_is_deterministic() {
     };
     assert_eq!(snapshot_png(&s).unwrap(), snapshot_png(&s).unwrap());
 }
+
+#[test]
+fn snapshot_title_fits_a_narrow_panel() {
+    let s = Snapshot {
+        x: &[],
+        y: &[],
+        diameter: 1.0,
+        values: &[],
+        value_range: (0.0, 1.0),
+        colormap: Colormap::Jet,
+        view: (0.0, 1.0, 0.0, 100.0),
+        target_y: None,
+        width_px: 10,
+        title: "a rather long title for a very narrow column snapshot",
+        colorbar_label: "|v₂|/v₀",
+    };
+    let out = render_snapshot(&s).unwrap();
+    let img = decode(&out.png);
+    // no title ink touches the left or right image edge
+    let top = out.layout.panel_px.1;
+    for y in 0..top {
+        for x in [0, 1, img.width() - 2, img.width() - 1] {
+            assert_eq!(
+                img.get_pixel(x, y).0,
+                BACKGROUND,
+                "title clipped at ({x}, {y})"
+            );
+        }
+    }
+}
