@@ -25,15 +25,18 @@
 //! * s = H at t_ss = (ε_D H/v0)(1 + M_s/(2M_t)), i.e. t̂_ss = ε_D(1 + 1/(2M̄)) (Eq. 23),
 //!   where v_t = v0/(1 + 1/M̄), i.e. Ī_t^ss = M̄/(1 + M̄) (Eq. 22).
 //!
-//! [`run_ode`] integrates Eqs. 21a–c numerically (classical RK4 with a step proportional to
-//! t + τ, the time scale on which the solution varies) and the tests check it against the
-//! analytic solution ([`PlasticCollision::state`]).
+//! [`run_ode`] integrates Eqs. 21a–c numerically (classical RK4 with a step (t + τ)/1000,
+//! proportional to the time scale on which the solution varies; the last step is cut by
+//! bisection so that s = H to round-off) and the tests check it against the analytic
+//! solution ([`PlasticCollision::state`]) to 1e-9.
 
 use crate::error::{positive, FoamError};
 use crate::history::FoamHistory;
 use crate::params::{FoamMaterial, Target};
 
-/// RK4 steps per characteristic time (t + τ or ε_D H/v0, whichever is smaller).
+/// RK4 steps per characteristic time: the step is (t + τ)/1000 for a free target (the
+/// solution varies on the time scale t + τ) and (ε_D H/v0)/1000 for a fixed one (where RK4 is
+/// exact anyway), so a run takes about 1000·ln(1 + t_ss/τ) steps.
 const STEPS_PER_SCALE: f64 = 1000.0;
 /// Maximum number of output rows of one run.
 pub const MAX_ROWS: u64 = 5_000_000;
@@ -248,10 +251,10 @@ pub fn run_ode(
 
     let tau = pc.time_constant().unwrap_or(f64::INFINITY);
     let t_scale = pc.eps_d * height / v0;
-    let h_min = tau.min(t_scale) / STEPS_PER_SCALE;
+    let h_min = if tau.is_finite() { tau } else { t_scale } / STEPS_PER_SCALE;
     if !h_min.is_normal() {
         return Err(FoamError::InvalidDerived {
-            name: "RK4 step min(tau, eps_d*H/v0)/1000 [s]",
+            name: "initial RK4 step tau/1000 (free) or eps_d*H/v0/1000 (fixed) [s]",
             value: h_min,
             allowed: "a normal positive number (target.areal_mass or height too small)",
         });
@@ -265,7 +268,7 @@ pub fn run_ode(
     'outer: loop {
         let t_next = k as f64 * output_interval;
         while t < t_next {
-            let h_max = ((t + tau).min(t_scale)) / STEPS_PER_SCALE;
+            let h_max = if tau.is_finite() { t + tau } else { t_scale } / STEPS_PER_SCALE;
             let last = t + h_max >= t_next;
             let h = if last { t_next - t } else { h_max };
             let y_new = pc.rk4(y, h);

@@ -88,3 +88,22 @@ fn ode_fixed_target_is_the_rigid_steady_state() {
         max_relative = 1e-9
     );
 }
+
+#[test]
+fn ode_extreme_mass_ratios_terminate_accurately() {
+    for &m in &[1e-6, 1e6] {
+        let (mat, h, target) = case(0.2, m);
+        let pc = PlasticCollision::new(&mat, V0, h, target).unwrap();
+        let out = run_ode(&mat, V0, h, target, pc.end_time() / 100.0).unwrap();
+        let hist = &out.history;
+        assert!(hist.steps < 100_000, "{} steps", hist.steps);
+        let i_bar = hist.final_target_impulse() / hist.initial_momentum;
+        assert_relative_eq!(
+            i_bar,
+            plastic_collision_impulse_ratio(m).unwrap(),
+            max_relative = 1e-6
+        );
+        let eq23 = plastic_collision_time(mat.densification_strain().unwrap(), m).unwrap();
+        assert_relative_eq!(hist.end_time * V0 / h, eq23, max_relative = 1e-6);
+    }
+}

@@ -20,21 +20,34 @@
 //!   (A7)–(A13), which are written in Lagrangian (nominal) form. (A Hencky law in
 //!   logarithmic elastic strain would give ε_L = 1 − (1 − ε_D)e^(−p/E) instead, a relative
 //!   change of O(p/E), 20% of the elastic strain at ρ̄ = 0.5, v̄0 = 0.6.)
+//! * **Bulk viscosity of locked elements.** A locked element is purely elastic, so the
+//!   sudden stop of its compression at lock-up launches element-scale elastic ringing that
+//!   nothing would damp. As in explicit FE codes, locked elements carry a linear bulk
+//!   viscosity σ_bv = b1 ρ_m c_L h ε̇ (`bulk_viscosity` b1, default 0.06), which damps the
+//!   highest mesh mode at a fraction b1 of critical and the long-wave elastic rebound of
+//!   the column only by O(b1 h/L). Set b1 = 0 for the bare model of Eq. (A5).
 //! * **Time integration.** Explicit central differences (leapfrog) with a constant step; the
 //!   over-stress law is integrated per element by backward Euler (see
 //!   `solver::ElementLaw::stress`), so it needs no time-step restriction of its own.
-//! * **Stable time step.** Δt = courant × h/c_L with c_L = sqrt(E/ρ_m), the Lagrangian
-//!   elastic wave speed; it is the same in densified and loose foam because the modulus is
-//!   the same (in the current configuration the densified foam has wave speed
-//!   c_L(1 − ε) and element length h(1 − ε), so the ratio is unchanged). The step is then
-//!   shortened so that each output interval holds a whole number of steps.
-//!   *Viscous limit:* an explicit viscous stress η ε̇ would also need
-//!   Δt ≤ ρ_m h²/(2η). With the backward-Euler return map the element is a Maxwell
-//!   element (spring E in series with dashpot η); for one mode of frequency ω the
-//!   amplification factors z satisfy z² − (1 + r − (ωΔt)² r) z + r = 0 with
-//!   r = 1/(1 + EΔt/η), stable iff (ωΔt)² ≤ 4 + 2EΔt/η, which holds whenever the elastic
-//!   condition ωΔt ≤ 2 (i.e. Δt ≤ h/c_L for ω_max = 2c_L/h) does. So the viscous limit is
-//!   not binding for this scheme and is not applied.
+//! * **Stable time step.**
+//!   **Δt = courant × (h/c_L) × (sqrt(1 + b1²) − b1)**, c_L = sqrt(E/ρ_m).
+//!   - *Elastic limit:* h/c_L = 2/ω_max (ω_max = 2c_L/h for lumped masses), with c_L the
+//!     Lagrangian elastic wave speed of the densified foam. It is the same in loose and
+//!     densified foam because the modulus is the same (in the current configuration the
+//!     densified foam has wave speed c_L(1 − ε) and element length h(1 − ε), so the ratio
+//!     is unchanged).
+//!   - *Viscous limits:* the bulk viscosity of locked elements (explicit, velocities of the
+//!     previous half step) gives the classical factor sqrt(1 + ξ²) − ξ with ξ = b1 the
+//!     damping ratio of the highest mode. The over-stress viscosity η would, if it were
+//!     explicit, need Δt ≤ ρ_m h²/(2η); integrated by backward Euler it makes the element a
+//!     Maxwell element (spring E in series with dashpot η), whose amplification factors z
+//!     for a mode of frequency ω satisfy z² − (1 + r − (ωΔt)² r) z + r = 0 with
+//!     r = 1/(1 + EΔt/η): stable iff (ωΔt)² ≤ 4 + 2EΔt/η, which the elastic condition
+//!     ωΔt ≤ 2 already guarantees. So η imposes no limit of its own.
+//!   - The contact is kinematic (no penalty stiffness) and the transmitting top boundary is
+//!     integrated by backward Euler, so neither limits Δt.
+//!   - The step is then shortened so that each output interval holds a whole number of
+//!     steps. `courant` defaults to 0.9.
 //! * **Contact.** Kinematic, compression-only (forward-increment Lagrange multiplier): after
 //!   the internal-force update the gap between node 0 and the target at the next step is
 //!   predicted; if it would be negative, equal and opposite impulses J ≥ 0 on node 0 and the
@@ -91,9 +104,11 @@ pub struct FeConfig {
     pub plateau_fraction: f64,
     /// Safety factor on the time-step limit [-], in (0, 1].
     pub courant: f64,
-    /// Linear bulk-viscosity coefficient b1 [-] of locked elements, in [0, 1).
+    /// Linear bulk-viscosity coefficient b1 [-] of locked elements, in [0, 1) (see the
+    /// module docs; 0 switches it off).
     pub bulk_viscosity: f64,
-    /// Stop a finite-column run once the target impulse is steady (see module docs).
+    /// Stop a finite-column run once the target impulse is steady (see module docs);
+    /// ignored for a semi-infinite column, which runs to the end time.
     pub stop_at_steady: bool,
     /// Steady-state tolerance on the target impulse, relative to I_0 [-], > 0.
     pub steady_tolerance: f64,
@@ -191,7 +206,8 @@ pub struct FeSetup {
     pub column_length: f64,
     /// Element length h = L/N [m].
     pub element_length: f64,
-    /// Time step Δt [s] (≤ courant·h/c_L, a whole fraction of the output interval).
+    /// Time step Δt [s] (≤ courant·(h/c_L)·(sqrt(1 + b1²) − b1), a whole fraction of the
+    /// output interval).
     pub dt: f64,
     /// Time steps per output interval.
     pub steps_per_output: u64,
