@@ -1,1 +1,95 @@
-fn main() {}
+//! `sandslug`: sand columns striking rigid targets.
+
+mod commands;
+mod config;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Sand columns (aggregates of discs) striking rigid fixed and free targets, and their foam
+/// analogue (Pingle, Fleck, Wadley & Deshpande 2012).
+#[derive(Parser)]
+#[command(name = "sandslug", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a case file and write summary.json, timeseries.csv, profiles.csv and case.toml.
+    Run {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output folder (default: out/<case name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a key, e.g. --set column.relative_density=0.3 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Worker threads (default: all cores). Results are identical for any count.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Validate a case file and print its derived values.
+    Check {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Override a key (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+    /// Run the built-in demonstration case (problem A, W = 100 D, ρ̄ = 0.2, v0 = 500 m/s).
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "out/demo")]
+        out: PathBuf,
+        /// Worker threads.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Time the standard benchmark case B1 (W = 100 D, H = 1000 D, ρ̄ = 0.2, 20,000 steps).
+    Bench {
+        /// Worker threads.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Steps (default 20,000).
+        #[arg(long, default_value_t = 20_000)]
+        steps: u64,
+        /// Also write the initial state as a LAMMPS data file here (for bench/lammps.sh).
+        #[arg(long)]
+        write_data: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let res = match cli.command {
+        Command::Run {
+            case,
+            out,
+            sets,
+            threads,
+        } => commands::run(&case, out, &sets, threads),
+        Command::Check { case, sets } => commands::check(&case, &sets),
+        Command::Demo { out, threads } => commands::demo(out, threads),
+        Command::Bench {
+            threads,
+            steps,
+            write_data,
+        } => commands::bench(threads, steps, write_data),
+    };
+    match res {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            if let Some(ie) = e.downcast_ref::<config::InputError>() {
+                eprintln!("error: {ie}");
+                return ExitCode::from(2);
+            }
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

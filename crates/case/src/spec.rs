@@ -1,0 +1,584 @@
+//! The case file: every key of the public interface with the paper's reference value as default
+//! (spec §3 table and §4), and its validation into [`Case`].
+//!
+//! The CLI parses TOML text into [`CaseFile`] (unknown keys are hard errors through
+//! `deny_unknown_fields`), applies `--set` overrides, then calls [`CaseFile::validate`]. The
+//! resolved file (every default filled in) is what `case.toml` records.
+
+use crate::error::CaseError;
+use serde::{Deserialize, Serialize};
+
+/// `[particles]`: the discs and their contact law.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ParticlesFile {
+    /// Diameter D [m].
+    pub diameter: f64,
+    /// Out-of-plane thickness b [m].
+    pub thickness: f64,
+    /// Solid density ρ_s [kg/m³].
+    pub density: f64,
+    /// Normal contact stiffness K_n [N/m].
+    pub stiffness: f64,
+    /// K_s/K_n.
+    pub stiffness_ratio: f64,
+    /// Disc–disc coefficient of restitution e.
+    pub restitution: f64,
+    /// Disc–disc friction coefficient μ.
+    pub friction: f64,
+}
+
+impl Default for ParticlesFile {
+    fn default() -> Self {
+        ParticlesFile {
+            diameter: 200e-6,
+            thickness: 1e-3,
+            density: 2700.0,
+            stiffness: 7.3e6,
+            stiffness_ratio: 2.0 / 7.0,
+            restitution: 0.8,
+            friction: 0.7,
+        }
+    }
+}
+
+/// Column height: a number of diameters or `"semi-infinite"`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum HeightFile {
+    /// H/D.
+    Diameters(f64),
+    /// `"semi-infinite"`.
+    Word(String),
+}
+
+/// Lateral boundary of the column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sides {
+    /// Rigid side walls at x1 = 0, W.
+    Walls,
+    /// Periodic in x1 with period W.
+    Periodic,
+    /// No lateral constraint (problem C).
+    Open,
+}
+
+/// `[column]`: the sand column.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ColumnFile {
+    /// Relative density ρ̄ (area fraction of discs).
+    pub relative_density: f64,
+    /// Impact velocity v0 [m/s]; give this or `normalised_velocity`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<f64>,
+    /// v̄0 = v0/sqrt(K_n/(ρ_s b)) (Eq. 11).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normalised_velocity: Option<f64>,
+    /// W/D.
+    pub width: f64,
+    /// H/D or "semi-infinite"; give this or `areal_mass`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub height: Option<HeightFile>,
+    /// M_s = ρ̄ρ_sH [kg/m²], instead of `height`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub areal_mass: Option<f64>,
+    /// Seed of the packing generator.
+    pub seed: u64,
+    /// Initial positions from a file (LAMMPS data `.data`/`.lmp` or CSV `x,y`), relative to the
+    /// case file's folder.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial: Option<String>,
+    /// "walls", "periodic" or "open".
+    pub sides: Sides,
+}
+
+impl Default for ColumnFile {
+    fn default() -> Self {
+        ColumnFile {
+            relative_density: 0.2,
+            velocity: None,
+            normalised_velocity: None,
+            width: 500.0,
+            height: None,
+            areal_mass: None,
+            seed: 1,
+            initial: None,
+            sides: Sides::Walls,
+        }
+    }
+}
+
+/// `[side_walls]` and the surface part of `[target]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WallFile {
+    /// Disc–wall coefficient of restitution.
+    pub restitution: f64,
+    /// Disc–wall friction coefficient.
+    pub friction: f64,
+}
+
+impl Default for WallFile {
+    fn default() -> Self {
+        WallFile {
+            restitution: 0.8,
+            friction: 0.7,
+        }
+    }
+}
+
+/// Target kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TargetKindFile {
+    /// Fixed rigid target (problems A and C).
+    Fixed,
+    /// Free rigid target of areal mass M_t (problem B).
+    Free,
+}
+
+/// `[target]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TargetFile {
+    /// "fixed" or "free".
+    pub kind: TargetKindFile,
+    /// Disc–target restitution.
+    pub restitution: f64,
+    /// Disc–target friction.
+    pub friction: f64,
+    /// M̄ = M_t/M_s (Eq. 19b), free targets.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_ratio: Option<f64>,
+    /// M_t [kg/m²], free targets.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub areal_mass: Option<f64>,
+}
+
+impl Default for TargetFile {
+    fn default() -> Self {
+        TargetFile {
+            kind: TargetKindFile::Fixed,
+            restitution: 0.8,
+            friction: 0.7,
+            mass_ratio: None,
+            areal_mass: None,
+        }
+    }
+}
+
+/// How a run ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EndFile {
+    /// At `end_t_bar` (or `end_t_hat`).
+    Time,
+    /// At steady state (see [`crate::run`]), at the latest at the end time.
+    Steady,
+}
+
+/// `[run]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunFile {
+    /// End time t̄ = t v0/D (Eq. 10b).
+    pub end_t_bar: f64,
+    /// End time t̂ = t v0/H (Eq. 19a), instead of `end_t_bar` (finite columns).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end_t_hat: Option<f64>,
+    /// "time" or "steady".
+    pub end: EndFile,
+    /// Δt/t_c (disc–disc collision time, Eq. 5).
+    pub dt_fraction: f64,
+    /// Output interval in t̄.
+    pub output_interval_t_bar: f64,
+    /// Window [a, b] of t̄ over which p̄_ss is averaged.
+    pub steady_window_t_bar: [f64; 2],
+    /// Times t̄ of the strip velocity profiles (empty: 10 evenly spaced).
+    pub profile_times_t_bar: Vec<f64>,
+    /// Neighbour skin in D.
+    pub skin: f64,
+}
+
+impl Default for RunFile {
+    fn default() -> Self {
+        RunFile {
+            end_t_bar: 4000.0,
+            end_t_hat: None,
+            end: EndFile::Time,
+            dt_fraction: 0.1,
+            output_interval_t_bar: 10.0,
+            steady_window_t_bar: [2000.0, 4000.0],
+            profile_times_t_bar: vec![],
+            skin: 0.5,
+        }
+    }
+}
+
+/// The whole case file.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CaseFile {
+    /// `[particles]`.
+    pub particles: ParticlesFile,
+    /// `[column]`.
+    pub column: ColumnFile,
+    /// `[side_walls]`.
+    pub side_walls: WallFile,
+    /// `[target]`.
+    pub target: TargetFile,
+    /// `[run]`.
+    pub run: RunFile,
+}
+
+/// Height of a validated column.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Height {
+    /// H [m].
+    Finite(f64),
+    /// Long enough that the compaction front never reaches the top before the end.
+    SemiInfinite,
+}
+
+/// Target of a validated case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TargetSpec {
+    /// Fixed.
+    Fixed,
+    /// Free, areal mass M_t [kg/m²].
+    Free {
+        /// M_t [kg/m²].
+        areal_mass: f64,
+    },
+}
+
+/// A validated case: SI units, every derived value resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    /// The resolved file (every default filled in).
+    pub file: CaseFile,
+    /// D [m].
+    pub diameter: f64,
+    /// b [m].
+    pub thickness: f64,
+    /// ρ_s [kg/m³].
+    pub density: f64,
+    /// K_n [N/m].
+    pub kn: f64,
+    /// K_s [N/m].
+    pub ks: f64,
+    /// ρ̄.
+    pub rel_density: f64,
+    /// v0 [m/s].
+    pub v0: f64,
+    /// W [m].
+    pub width: f64,
+    /// Column height.
+    pub height: Height,
+    /// Lateral boundary.
+    pub sides: Sides,
+    /// Target.
+    pub target: TargetSpec,
+    /// End time [s].
+    pub end_time: f64,
+    /// Stop at steady state.
+    pub end_steady: bool,
+    /// Output interval [s].
+    pub output_interval: f64,
+    /// Profile times [s].
+    pub profile_times: Vec<f64>,
+}
+
+fn bad(name: &'static str, value: f64, allowed: &str) -> CaseError {
+    CaseError::InvalidParameter {
+        name,
+        value,
+        allowed: allowed.to_string(),
+    }
+}
+
+fn positive(name: &'static str, v: f64) -> Result<f64, CaseError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(bad(name, v, "must be a positive number"))
+    }
+}
+
+impl CaseFile {
+    /// v̄0 normalisation sqrt(K_n/(ρ_s b)) [m/s] (Eq. 11).
+    pub fn velocity_scale(&self) -> f64 {
+        let p = &self.particles;
+        (p.stiffness / (p.density * p.thickness)).sqrt()
+    }
+
+    /// Validate every key and resolve derived values (SI units). Fills in the resolved file so
+    /// that both `velocity` and `normalised_velocity`, and `height` and `areal_mass` (finite
+    /// columns), are recorded.
+    pub fn validate(&self) -> Result<Case, CaseError> {
+        let mut f = self.clone();
+        let p = &f.particles;
+        let d = positive("particles.diameter", p.diameter)?;
+        let b = positive("particles.thickness", p.thickness)?;
+        let rho_s = positive("particles.density", p.density)?;
+        let kn = positive("particles.stiffness", p.stiffness)?;
+        if !(p.stiffness_ratio.is_finite() && p.stiffness_ratio >= 0.0) {
+            return Err(bad(
+                "particles.stiffness_ratio",
+                p.stiffness_ratio,
+                "must be zero or positive (K_s/K_n, default 2/7)",
+            ));
+        }
+        for (name, e) in [
+            ("particles.restitution", p.restitution),
+            ("side_walls.restitution", f.side_walls.restitution),
+            ("target.restitution", f.target.restitution),
+        ] {
+            if !(e > 0.0 && e <= 1.0) {
+                return Err(bad(name, e, "must be in (0, 1]"));
+            }
+        }
+        for (name, mu) in [
+            ("particles.friction", p.friction),
+            ("side_walls.friction", f.side_walls.friction),
+            ("target.friction", f.target.friction),
+        ] {
+            if !(mu.is_finite() && mu >= 0.0) {
+                return Err(bad(name, mu, "must be zero or positive"));
+            }
+        }
+        let c = &f.column;
+        let rel = c.relative_density;
+        if !(rel > 0.0 && rel <= 0.55) {
+            return Err(bad(
+                "column.relative_density",
+                rel,
+                "must be in (0, 0.55] (non-touching random packings exist up to about 0.55)",
+            ));
+        }
+        let vs = f.velocity_scale();
+        let v0 = match (c.velocity, c.normalised_velocity) {
+            // A resolved case.toml records both; accept them when they agree.
+            (Some(v), Some(nv)) if (v - nv * vs).abs() <= 1e-9 * v.abs() => {
+                positive("column.velocity", v)?
+            }
+            (Some(_), Some(_)) => {
+                return Err(CaseError::Conflict {
+                    keys: "column.velocity and column.normalised_velocity",
+                    hint: "give only one of them",
+                })
+            }
+            (Some(v), None) => positive("column.velocity", v)?,
+            (None, Some(nv)) => positive("column.normalised_velocity", nv)? * vs,
+            (None, None) => 500.0,
+        };
+        let width_d = c.width;
+        if !(width_d.is_finite() && width_d >= 2.0) {
+            return Err(bad(
+                "column.width",
+                width_d,
+                "must be at least 2 (diameters)",
+            ));
+        }
+        let height = match (&c.height, c.areal_mass) {
+            (Some(_), Some(_)) => {
+                return Err(CaseError::Conflict {
+                    keys: "column.height and column.areal_mass",
+                    hint: "give only one of them",
+                })
+            }
+            (Some(HeightFile::Diameters(h)), None) => {
+                if !(h.is_finite() && *h >= 1.0) {
+                    return Err(bad(
+                        "column.height",
+                        *h,
+                        "must be at least 1 (diameters) or \"semi-infinite\"",
+                    ));
+                }
+                Height::Finite(h * d)
+            }
+            (Some(HeightFile::Word(w)), None) if w == "semi-infinite" => Height::SemiInfinite,
+            (Some(HeightFile::Word(w)), None) => {
+                return Err(CaseError::BadWord {
+                    key: "column.height",
+                    value: crate::error::quote(w),
+                    allowed: "a number of diameters or \"semi-infinite\"",
+                })
+            }
+            (None, Some(ms)) => Height::Finite(positive("column.areal_mass", ms)? / (rel * rho_s)),
+            (None, None) => match f.target.kind {
+                TargetKindFile::Fixed => Height::SemiInfinite,
+                // The paper's problem B column: M_s = 135 kg/m².
+                TargetKindFile::Free => Height::Finite(135.0 / (rel * rho_s)),
+            },
+        };
+        let ms = match height {
+            Height::Finite(h) => Some(rel * rho_s * h),
+            Height::SemiInfinite => None,
+        };
+        let target = match f.target.kind {
+            TargetKindFile::Fixed => {
+                if f.target.mass_ratio.is_some() || f.target.areal_mass.is_some() {
+                    return Err(CaseError::Conflict {
+                        keys: "target.mass_ratio/target.areal_mass with target.kind = \"fixed\"",
+                        hint: "set target.kind = \"free\" or remove the mass",
+                    });
+                }
+                TargetSpec::Fixed
+            }
+            TargetKindFile::Free => {
+                let Some(ms) = ms else {
+                    return Err(CaseError::Conflict { keys: "target.kind = \"free\" and column.height = \"semi-infinite\"", hint: "a free target needs a finite column: set column.height (in D) or column.areal_mass" });
+                };
+                if f.column.sides == Sides::Open {
+                    return Err(CaseError::Conflict {
+                        keys: "target.kind = \"free\" and column.sides = \"open\"",
+                        hint: "an unconstrained column hits a fixed half-space target",
+                    });
+                }
+                let mt = match (f.target.mass_ratio, f.target.areal_mass) {
+                    (Some(_), Some(_)) => {
+                        return Err(CaseError::Conflict {
+                            keys: "target.mass_ratio and target.areal_mass",
+                            hint: "give only one of them",
+                        })
+                    }
+                    (Some(r), None) => positive("target.mass_ratio", r)? * ms,
+                    (None, Some(a)) => positive("target.areal_mass", a)?,
+                    (None, None) => {
+                        return Err(CaseError::Conflict {
+                            keys: "target.kind = \"free\" without a mass",
+                            hint: "set target.mass_ratio (M_t/M_s) or target.areal_mass [kg/m²]",
+                        })
+                    }
+                };
+                f.target.mass_ratio = Some(mt / ms);
+                f.target.areal_mass = Some(mt);
+                TargetSpec::Free { areal_mass: mt }
+            }
+        };
+        let r = &f.run;
+        let t_unit = d / v0;
+        let end_time = match (r.end_t_hat, height) {
+            (Some(th), Height::Finite(h)) => positive("run.end_t_hat", th)? * h / v0,
+            (Some(th), Height::SemiInfinite) => {
+                return Err(bad(
+                    "run.end_t_hat",
+                    th,
+                    "needs a finite column.height (t̂ = t v0/H); use run.end_t_bar",
+                ))
+            }
+            (None, _) => positive("run.end_t_bar", r.end_t_bar)? * t_unit,
+        };
+        if !(r.dt_fraction.is_finite() && r.dt_fraction > 0.0) {
+            return Err(bad(
+                "run.dt_fraction",
+                r.dt_fraction,
+                "must be positive (Δt = dt_fraction × t_c; default 0.1)",
+            ));
+        }
+        let output_interval =
+            positive("run.output_interval_t_bar", r.output_interval_t_bar)? * t_unit;
+        let [a, bw] = r.steady_window_t_bar;
+        if !(a.is_finite() && bw.is_finite() && a >= 0.0 && bw > a) {
+            return Err(bad(
+                "run.steady_window_t_bar",
+                a,
+                "must be [a, b] with 0 ≤ a < b",
+            ));
+        }
+        if !(r.skin.is_finite() && r.skin > 0.0 && r.skin <= 2.0) {
+            return Err(bad("run.skin", r.skin, "must be in (0, 2] diameters"));
+        }
+        let end_t_bar = end_time / t_unit;
+        let mut profile_times = vec![];
+        for &tp in &r.profile_times_t_bar {
+            if !(tp.is_finite() && tp >= 0.0 && tp <= end_t_bar * (1.0 + 1e-12)) {
+                return Err(bad(
+                    "run.profile_times_t_bar",
+                    tp,
+                    &format!("each time must lie in [0, {end_t_bar}] (the run's end in t̄)"),
+                ));
+            }
+            profile_times.push(tp * t_unit);
+        }
+        if profile_times.is_empty() {
+            profile_times = (1..=10).map(|k| end_time * k as f64 / 10.0).collect();
+        }
+        // Record the resolved values.
+        f.column.velocity = Some(v0);
+        f.column.normalised_velocity = Some(v0 / vs);
+        match height {
+            Height::Finite(h) => {
+                f.column.height = Some(HeightFile::Diameters(h / d));
+                f.column.areal_mass = None;
+            }
+            Height::SemiInfinite => {
+                f.column.height = Some(HeightFile::Word("semi-infinite".into()))
+            }
+        }
+        f.run.end_t_bar = end_t_bar;
+        if let Height::Finite(h) = height {
+            f.run.end_t_hat = Some(end_time * v0 / h);
+        }
+        f.run.profile_times_t_bar = profile_times.iter().map(|t| t / t_unit).collect();
+        let sides = f.column.sides;
+        Ok(Case {
+            diameter: d,
+            thickness: b,
+            density: rho_s,
+            kn,
+            ks: kn * f.particles.stiffness_ratio,
+            rel_density: rel,
+            v0,
+            width: width_d * d,
+            height,
+            sides,
+            target,
+            end_time,
+            end_steady: f.run.end == EndFile::Steady,
+            output_interval,
+            profile_times,
+            file: f,
+        })
+    }
+}
+
+impl Case {
+    /// Densification strain ε_D = 1 − ρ̄/0.9 (Eq. 12).
+    pub fn eps_d(&self) -> f64 {
+        1.0 - self.rel_density / 0.9
+    }
+
+    /// Height of the column that is simulated [m]: H, or for a semi-infinite column the length
+    /// the compaction front (moving at v0/ε_D through undeformed sand) cannot cross before the
+    /// end, with a 25% margin for a less dense compacted zone and 20 D more.
+    pub fn simulated_height(&self) -> f64 {
+        match self.height {
+            Height::Finite(h) => h,
+            Height::SemiInfinite => {
+                1.25 * self.v0 * self.end_time / self.eps_d() + 20.0 * self.diameter
+            }
+        }
+    }
+
+    /// Disc mass m_p [kg].
+    pub fn disc_mass(&self) -> f64 {
+        self.density * std::f64::consts::FRAC_PI_4 * self.diameter * self.diameter * self.thickness
+    }
+
+    /// Nominal areal mass of the column ρ̄ρ_sH [kg/m²] (None for a semi-infinite column).
+    pub fn areal_mass(&self) -> Option<f64> {
+        match self.height {
+            Height::Finite(h) => Some(self.rel_density * self.density * h),
+            Height::SemiInfinite => None,
+        }
+    }
+
+    /// The time unit D/v0 of t̄ [s].
+    pub fn t_bar_unit(&self) -> f64 {
+        self.diameter / self.v0
+    }
+}

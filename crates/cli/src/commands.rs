@@ -1,0 +1,330 @@
+//! The subcommands.
+
+use crate::config::{initial_positions, load_case, InputError, Loaded};
+use crate::output::{profiles_csv, timeseries_csv, write_atomic};
+use anyhow::{Context, Result};
+use case::spec::{CaseFile, Height, HeightFile, Sides, TargetSpec};
+use case::{Case, Run};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+fn set_threads(threads: Option<usize>) -> Result<()> {
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(InputError::Set {
+                arg: "--threads 0".into(),
+                message: "give at least 1 thread".into(),
+            }
+            .into());
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .context("cannot set up the thread pool")?;
+    }
+    Ok(())
+}
+
+/// `sandslug run`.
+pub fn run(
+    path: &Path,
+    out: Option<PathBuf>,
+    sets: &[String],
+    threads: Option<usize>,
+) -> Result<()> {
+    set_threads(threads)?;
+    let loaded = load_case(path, sets)?;
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from("out").join(
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or("run".into()),
+        )
+    });
+    execute(&loaded, &out).map(|_| ())
+}
+
+/// Run a loaded case into `out`, returning its summary.
+pub fn execute(loaded: &Loaded, out: &Path) -> Result<case::Summary> {
+    let positions = initial_positions(loaded)?;
+    let case = loaded.case.clone();
+    let mut run = Run::new(case, &positions).map_err(InputError::Case)?;
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let total = run.total_steps();
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {percent}% t̄ {msg} ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let start = Instant::now();
+    let chunk = run.steps_per_output().clamp(1, 1000);
+    loop {
+        let done = run.advance(chunk).with_context(|| "the run stopped")?;
+        bar.set_position(run.world.step);
+        bar.set_message(format!("{:.0}", run.world.time / run.case.t_bar_unit()));
+        if done {
+            break;
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let summary = run.summary(wall);
+    let json = serde_json::to_string_pretty(&summary)? + "\n";
+    write_atomic(
+        &out.join("timeseries.csv"),
+        timeseries_csv(&run.rows).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("profiles.csv"),
+        profiles_csv(&run.profiles).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("case.toml"),
+        toml::to_string(&run.case.file)?.as_bytes(),
+    )?;
+    write_atomic(&out.join("summary.json"), json.as_bytes())?;
+    print_summary(&run.case, &summary);
+    println!(
+        "wrote {}/{{summary.json, timeseries.csv, profiles.csv, case.toml}}",
+        out.display()
+    );
+    Ok(summary)
+}
+
+fn fmt_opt(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "—".into())
+}
+
+fn print_summary(case: &Case, s: &case::Summary) {
+    println!(
+        "{} discs, {} steps (Δt = {:.4e} s) in {:.2} s: {:.3e} particle-steps/s",
+        s.n_particles, s.steps, s.dt, s.wall_seconds, s.particle_steps_per_second
+    );
+    let [a, b] = case.file.run.steady_window_t_bar;
+    println!(
+        "p̄_ss (mean over {a} ≤ t̄ ≤ {b}) = {}   foam, Eq. 15: {}",
+        fmt_opt(s.p_bar_ss),
+        fmt_opt(s.p_bar_ss_eq15)
+    );
+    if s.It_ss_over_I0.is_some() {
+        println!(
+            "Ī_t^ss = {}  t̂_ss = {}  Ī_R^ss = {}  Ī_b^ss = {}  v_t/v0 = {:.4}",
+            fmt_opt(s.It_ss_over_I0),
+            fmt_opt(s.t_hat_ss),
+            fmt_opt(s.IR_ss_over_I0),
+            fmt_opt(s.Ib_ss_over_I0),
+            s.target_final_velocity_over_v0
+        );
+    }
+    if let Some(w) = s.shock_width_over_D {
+        println!("steady shock width w = {w:.2} D");
+    }
+}
+
+/// `sandslug check`.
+pub fn check(path: &Path, sets: &[String]) -> Result<()> {
+    let loaded = load_case(path, sets)?;
+    if loaded.case.file.column.initial.is_some() {
+        initial_positions(&loaded)?;
+    }
+    let c = &loaded.case;
+    let pair = case::setup::pair_model(c).map_err(InputError::Case)?;
+    let p = &c.file.particles;
+    let tw = case::setup::wall_model(c, c.file.target.restitution, c.file.target.friction)
+        .map_err(InputError::Case)?;
+    let sw = case::setup::wall_model(c, c.file.side_walls.restitution, c.file.side_walls.friction)
+        .map_err(InputError::Case)?;
+    let dt = p_dt(c)?;
+    let limit = dem::world::stability_limit(&pair);
+    let d = c.diameter;
+    let h = c.simulated_height();
+    let n = (c.rel_density * (c.width / d) * (h / d) / std::f64::consts::FRAC_PI_4).round();
+    let steps = (c.end_time / dt).round();
+    println!("case {} is valid", path.display());
+    println!(
+        "  m_p            = {:.6e} kg   I_p = {:.6e} kg m²",
+        c.disc_mass(),
+        c.disc_mass() * d * d / 8.0
+    );
+    println!("  K_n, K_s       = {:.4e}, {:.4e} N/m", c.kn, c.ks);
+    println!(
+        "  γ_n disc–disc  = {:.6e} 1/s (m_eff = m_p/2, e = {})",
+        pair.gamma_n, p.restitution
+    );
+    println!(
+        "  γ_n disc–target= {:.6e} 1/s (m_eff = m_p, e = {})",
+        tw.gamma_n, c.file.target.restitution
+    );
+    println!(
+        "  γ_n disc–side  = {:.6e} 1/s (m_eff = m_p, e = {})",
+        sw.gamma_n, c.file.side_walls.restitution
+    );
+    println!(
+        "  t_c (Eq. 5)    = {:.6e} s   Δt = {:.6e} s (t_c × {}; stability limit {:.3e} s)",
+        pair.collision_time(),
+        dt,
+        c.file.run.dt_fraction,
+        limit
+    );
+    println!(
+        "  v0 = {} m/s   v̄0 (Eq. 11) = {:.4}   ε_D (Eq. 12) = {:.4}",
+        c.v0,
+        c.v0 / c.file.velocity_scale(),
+        c.eps_d()
+    );
+    println!(
+        "  W = {:.1} D = {:.4e} m   sides = {:?}",
+        c.width / d,
+        c.width,
+        c.sides
+    );
+    match c.height {
+        Height::Finite(hh) => println!("  H = {:.1} D = {:.4e} m", hh / d, hh),
+        Height::SemiInfinite => println!(
+            "  H = semi-infinite: {:.1} D = {:.4e} m simulated",
+            h / d,
+            h
+        ),
+    }
+    if let Some(ms) = c.areal_mass() {
+        println!(
+            "  M_s = {ms:.4} kg/m²   I_0 = M_s v0 = {:.4} N s/m²",
+            ms * c.v0
+        );
+    }
+    if let TargetSpec::Free { areal_mass } = c.target {
+        println!(
+            "  M_t = {areal_mass:.4} kg/m²   M̄ = {:.4}",
+            areal_mass / c.areal_mass().unwrap_or(f64::NAN)
+        );
+    } else {
+        println!("  target fixed");
+    }
+    println!(
+        "  run: t̄ = {:.1} ({:.4e} s), {} steps, output every {} t̄; about {:.2e} discs × steps",
+        c.end_time / c.t_bar_unit(),
+        c.end_time,
+        steps,
+        c.file.run.output_interval_t_bar,
+        n * steps
+    );
+    println!("  discs ≈ {n}   memory ≈ {:.0} MB", n * 400.0 / 1e6);
+    Ok(())
+}
+
+fn p_dt(c: &Case) -> Result<f64> {
+    let dt = case::setup::time_step(c).map_err(InputError::Case)?;
+    let limit = dem::world::stability_limit(&case::setup::pair_model(c).map_err(InputError::Case)?);
+    if dt > limit {
+        return Err(
+            InputError::Case(case::CaseError::Engine(dem::DemError::UnstableTimeStep {
+                dt,
+                limit,
+            }))
+            .into(),
+        );
+    }
+    Ok(dt)
+}
+
+/// The demonstration case file.
+pub fn demo_case() -> CaseFile {
+    let mut f = CaseFile::default();
+    f.column.width = 100.0;
+    f.column.relative_density = 0.2;
+    f.column.velocity = Some(500.0);
+    f.column.height = Some(HeightFile::Word("semi-infinite".into()));
+    f.side_walls.friction = 0.0;
+    f.run.end_t_bar = 600.0;
+    f.run.steady_window_t_bar = [300.0, 600.0];
+    f
+}
+
+/// `sandslug demo`.
+pub fn demo(out: PathBuf, threads: Option<usize>) -> Result<()> {
+    set_threads(threads)?;
+    let file = demo_case();
+    println!("demo: problem A (fixed target, semi-infinite column), W = 100 D, ρ̄ = 0.2, v0 = 500 m/s, frictionless side walls, to t̄ = 600");
+    let case = file.validate().map_err(InputError::Case)?;
+    let loaded = Loaded {
+        case,
+        base: PathBuf::new(),
+    };
+    execute(&loaded, &out)?;
+    Ok(())
+}
+
+/// The benchmark case B1.
+pub fn b1_case(steps: u64) -> Result<Case> {
+    let mut f = CaseFile::default();
+    f.column.width = 100.0;
+    f.column.height = Some(HeightFile::Diameters(1000.0));
+    f.column.relative_density = 0.2;
+    f.column.velocity = Some(500.0);
+    f.column.seed = 1;
+    f.column.sides = Sides::Walls;
+    f.side_walls.friction = 0.0;
+    let mut c = f.validate().map_err(InputError::Case)?;
+    let dt = case::setup::time_step(&c).map_err(InputError::Case)?;
+    c.end_time = steps as f64 * dt;
+    c.output_interval = c.end_time;
+    c.profile_times.clear();
+    Ok(c)
+}
+
+/// `sandslug bench`.
+pub fn bench(threads: Option<usize>, steps: u64, write_data: Option<PathBuf>) -> Result<()> {
+    set_threads(threads)?;
+    let c = b1_case(steps)?;
+    let t0 = Instant::now();
+    let pos = case::setup::generate_positions(&c).map_err(InputError::Case)?;
+    let t_gen = t0.elapsed().as_secs_f64();
+    if let Some(path) = write_data {
+        let d = c.diameter;
+        let top = pos.iter().fold(0.0f64, |a, p| a.max(p[1])) + 5.0 * d;
+        let text = case::write_lammps_data(&pos, d, c.density, [0.0, c.width], [-2.0 * d, top]);
+        write_atomic(&path, text.as_bytes())?;
+        println!(
+            "wrote the initial state to {} (dt = {:.15e} s)",
+            path.display(),
+            case::setup::time_step(&c).map_err(InputError::Case)?
+        );
+    }
+    let mut run = Run::new(c, &pos).map_err(InputError::Case)?;
+    let t1 = Instant::now();
+    while !run.advance(1000)? {}
+    let secs = t1.elapsed().as_secs_f64();
+    let n = run.world.len();
+    println!("case B1: W = 100 D, H = 1000 D, ρ̄ = 0.2, v0 = 500 m/s, seed 1, fixed target, frictionless side walls");
+    println!("threads      {}", rayon::current_num_threads());
+    println!("discs        {n}");
+    println!("steps        {}", run.world.step);
+    println!("generate     {t_gen:.3} s");
+    println!("seconds      {secs:.3}");
+    println!(
+        "p-steps/s    {:.4e}",
+        n as f64 * run.world.step as f64 / secs
+    );
+    println!("rebuilds     {}", run.world.neighbors.builds);
+    println!(
+        "state bytes  {:.0} per disc",
+        run.world.heap_bytes() as f64 / n as f64
+    );
+    if let Some(kb) = peak_rss_kb() {
+        println!(
+            "peak RSS     {:.1} MB ({:.0} bytes per disc)",
+            kb as f64 / 1024.0,
+            kb as f64 * 1024.0 / n as f64
+        );
+    }
+    Ok(())
+}
+
+fn peak_rss_kb() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
