@@ -100,7 +100,7 @@ impl Run {
             if self.world.target_contacts > 0 {
                 self.touched = true;
             }
-            if s % self.steps_per_output == 0 || s == self.total_steps {
+            if s.is_multiple_of(self.steps_per_output) || s == self.total_steps {
                 let interval = (s - self.rows.last().map_or(0, |_| self.last_row_step())) as f64
                     * self.world.dt;
                 self.record_row(interval);
