@@ -27,8 +27,8 @@ pub fn densification_strain(rel_density: f64, rho_max: f64) -> Result<f64, FoamE
     Ok(1.0 - rel_density / rho_max)
 }
 
-/// Uniaxial-strain modulus of the densified aggregate E = 3√3 K_n/(4b) [Pa] (Eq. 16),
-/// from the contact stiffness `kn` K_n [N/m] and the disc thickness `thickness` b [m].
+/// Uniaxial-strain modulus of the densified aggregate E = 3√3 K_n/(4b) \[Pa\] (Eq. 16),
+/// from the contact stiffness `kn` K_n [N/m] and the disc thickness `thickness` b \[m\].
 pub fn foam_modulus(kn: f64, thickness: f64) -> Result<f64, FoamError> {
     positive("kn", kn)?;
     positive("thickness", thickness)?;
@@ -36,7 +36,7 @@ pub fn foam_modulus(kn: f64, thickness: f64) -> Result<f64, FoamError> {
 }
 
 /// Normalised impact velocity v̄0 = v0·sqrt(ρ_s b/K_n) [-] (Eq. 11), for `v0` [m/s],
-/// `rho_s` [kg/m³], `thickness` b [m] and `kn` [N/m].
+/// `rho_s` [kg/m³], `thickness` b \[m\] and `kn` [N/m].
 pub fn normalised_velocity(v0: f64, rho_s: f64, thickness: f64, kn: f64) -> Result<f64, FoamError> {
     positive("v0", v0)?;
     positive("rho_s", rho_s)?;
@@ -45,11 +45,11 @@ pub fn normalised_velocity(v0: f64, rho_s: f64, thickness: f64, kn: f64) -> Resu
     Ok(v0 * (rho_s * thickness / kn).sqrt())
 }
 
-/// Steady pressure of a foam on a fixed rigid target p_ss [Pa] (Eqs. 13–15): the
+/// Steady pressure of a foam on a fixed rigid target p_ss \[Pa\] (Eqs. 13–15): the
 /// positive root of p(ε_D + p/E) = ρ_m v0², i.e.
 /// p ε_D/(ρ_m v0²) = (Eε_D²/(2ρ_m v0²))·(sqrt(1 + 4ρ_m v0²/(Eε_D²)) − 1).
 ///
-/// `density` ρ_m [kg/m³], `v0` [m/s], `modulus` E [Pa] (may be +∞ for a rigid-locking
+/// `density` ρ_m [kg/m³], `v0` [m/s], `modulus` E \[Pa\] (may be +∞ for a rigid-locking
 /// foam, giving ρ_m v0²/ε_D), `eps_d` ε_D in (0, 1).
 ///
 /// Evaluated in the cancellation-free form p ε_D/(ρ_m v0²) = 2/(1 + sqrt(1 + 4x)),
@@ -86,7 +86,7 @@ pub fn normalised_steady_pressure(
 }
 
 /// Lock-up strain ε_L = ε_D + p/E [-] behind the shock (Eq. 14) at pressure `pressure`
-/// [Pa], modulus `modulus` [Pa] and densification strain `eps_d` [-].
+/// \[Pa\], modulus `modulus` \[Pa\] and densification strain `eps_d` [-].
 pub fn lockup_strain(pressure: f64, modulus: f64, eps_d: f64) -> Result<f64, FoamError> {
     non_negative("pressure", pressure)?;
     positive("modulus", modulus)?;
@@ -103,7 +103,7 @@ pub fn shock_speed(velocity_jump: f64, lockup_strain: f64) -> Result<f64, FoamEr
 }
 
 /// Steady pressure on a fixed target predicted by the jump conditions **of the FE foam
-/// model of this crate** [Pa], which differs from Eq. (15) by its small static strength
+/// model of this crate** \[Pa\], which differs from Eq. (15) by its small static strength
 /// σ_c (Eq. A5). Not a paper equation; derived here so that FE results can be checked
 /// more tightly than against Eq. (15):
 ///
@@ -114,7 +114,7 @@ pub fn shock_speed(velocity_jump: f64, lockup_strain: f64) -> Result<f64, FoamEr
 /// * mass and momentum jumps then give (p − σ_c)(ε_D + (p − σ_c)/E) = ρ_m v_a², i.e.
 ///   p = σ_c + [Eq. (15) evaluated with v_a].
 ///
-/// `plateau` σ_c [Pa] ≥ 0 must be small enough that v_a > 0.
+/// `plateau` σ_c \[Pa\] ≥ 0 must be small enough that v_a > 0.
 pub fn steady_pressure_with_plateau(
     density: f64,
     v0: f64,
@@ -166,7 +166,7 @@ pub fn single_particle_impulse_ratio(mass_ratio: f64, restitution: f64) -> Resul
     Ok(mass_ratio / (1.0 + mass_ratio) * (1.0 + restitution))
 }
 
-/// Viscosity η [Pa·s] that gives the shock width `shock_width` w [m] (Eq. A6 inverted:
+/// Viscosity η [Pa·s] that gives the shock width `shock_width` w \[m\] (Eq. A6 inverted:
 /// η = w ρ_m v0/ε_D).
 pub fn viscosity_for_shock_width(
     shock_width: f64,
@@ -181,7 +181,7 @@ pub fn viscosity_for_shock_width(
     Ok(shock_width * density * v0 / eps_d)
 }
 
-/// Shock width w = η ε_D/(ρ_m v0) [m] of a foam of viscosity `viscosity` η [Pa·s] (Eq. A6).
+/// Shock width w = η ε_D/(ρ_m v0) \[m\] of a foam of viscosity `viscosity` η [Pa·s] (Eq. A6).
 pub fn shock_width(viscosity: f64, eps_d: f64, density: f64, v0: f64) -> Result<f64, FoamError> {
     positive("viscosity", viscosity)?;
     open_interval("eps_d", eps_d, 0.0, 1.0, "finite and in (0, 1)")?;
@@ -224,13 +224,13 @@ impl ViscousTransient {
         self.viscosity / self.density
     }
 
-    /// Wall pressure p(t) = v0 sqrt(ηρ_m/(πt)) [Pa] at time `t` [s] > 0 (Eq. A11, see the
+    /// Wall pressure p(t) = v0 sqrt(ηρ_m/(πt)) \[Pa\] at time `t` \[s\] > 0 (Eq. A11, see the
     /// type docs); valid for t ≤ t_c of [`Self::end_time`].
     pub fn pressure(&self, t: f64) -> f64 {
         self.v0 * (self.viscosity * self.density / (std::f64::consts::PI * t)).sqrt()
     }
 
-    /// Impulse delivered to the wall by time `t` [s]: ∫₀ᵗ p dt = 2 v0 sqrt(ηρ_m t/π)
+    /// Impulse delivered to the wall by time `t` \[s\]: ∫₀ᵗ p dt = 2 v0 sqrt(ηρ_m t/π)
     /// [N·s/m²] (integral of Eq. A11).
     pub fn impulse(&self, t: f64) -> f64 {
         2.0 * self.v0 * (self.viscosity * self.density * t / std::f64::consts::PI).sqrt()
@@ -246,18 +246,18 @@ impl ViscousTransient {
         2.0 * self.v0 * (t / (std::f64::consts::PI * self.diffusivity())).sqrt()
     }
 
-    /// Time at which the wall strain reaches ε_D: t_c = ε_D² η π/(4 v0² ρ_m) [s] (Eq. A14).
+    /// Time at which the wall strain reaches ε_D: t_c = ε_D² η π/(4 v0² ρ_m) \[s\] (Eq. A14).
     pub fn end_time(&self) -> f64 {
         self.eps_d * self.eps_d * self.viscosity * std::f64::consts::PI
             / (4.0 * self.v0 * self.v0 * self.density)
     }
 
-    /// Wall pressure at t_c: p = 2ρ_m v0²/(π ε_D) [Pa] (Eq. A15).
+    /// Wall pressure at t_c: p = 2ρ_m v0²/(π ε_D) \[Pa\] (Eq. A15).
     pub fn end_pressure(&self) -> f64 {
         2.0 * self.density * self.v0 * self.v0 / (std::f64::consts::PI * self.eps_d)
     }
 
-    /// The pressure the transient rises to afterwards, ρ_m v0²/ε_D [Pa] (Eq. 15 with E → ∞).
+    /// The pressure the transient rises to afterwards, ρ_m v0²/ε_D \[Pa\] (Eq. 15 with E → ∞).
     pub fn final_pressure(&self) -> f64 {
         self.density * self.v0 * self.v0 / self.eps_d
     }

@@ -17,16 +17,16 @@
 /// Parallel time series of one run, all per unit target area.
 ///
 /// Row 0 is the initial state at t = 0 (its `pressure` is 0 because no interval precedes
-/// it). Row k ≥ 1 describes the output interval (t[k−1], t[k]]: `pressure[k]` is the
+/// it). Row k ≥ 1 describes the output interval (`t[k−1]`, `t[k]`]: `pressure[k]` is the
 /// interval average `(target_impulse[k] − target_impulse[k−1])/(t[k] − t[k−1])`, so the
 /// pressure record integrates exactly to the impulse record; all other columns are the
-/// state at t[k]. Rows are spaced by the requested output interval except possibly the
+/// state at `t[k]`. Rows are spaced by the requested output interval except possibly the
 /// last one, which is at the end time.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct FoamHistory {
-    /// Time since first contact t [s].
+    /// Time since first contact t \[s\].
     pub time: Vec<f64>,
-    /// Interval-averaged contact pressure on the target p [Pa] (compressive > 0).
+    /// Interval-averaged contact pressure on the target p \[Pa\] (compressive > 0).
     pub pressure: Vec<f64>,
     /// Areal impulse received by the target I_t [N·s/m²] (downward positive); for a free
     /// target it equals M_t·v_t.
@@ -49,15 +49,15 @@ pub struct FoamHistory {
     /// Areal mass of the modelled column M_s [kg/m²] (meshed length for a semi-infinite
     /// column).
     pub column_areal_mass: f64,
-    /// Initial (undeformed) length of the modelled column [m].
+    /// Initial (undeformed) length of the modelled column \[m\].
     pub column_length: f64,
     /// Impact velocity v0 [m/s].
     pub impact_velocity: f64,
-    /// Time of the last row [s].
+    /// Time of the last row \[s\].
     pub end_time: f64,
     /// Number of integration steps taken.
     pub steps: u64,
-    /// Time step [s] (FE: the constant step; ODE: the largest step taken).
+    /// Time step \[s\] (FE: the constant step; ODE: the largest step taken).
     pub dt: f64,
     /// Whether the run stopped because it reached its end condition (ODE: the shock
     /// reached the top, s = H; FE: the steady-state criterion of
@@ -81,7 +81,7 @@ impl FoamHistory {
         self.target_impulse.last().copied().unwrap_or(0.0)
     }
 
-    /// Mean pressure over [t_a, t_b] [Pa] computed from the impulse record, using the
+    /// Mean pressure over [t_a, t_b] \[Pa\] computed from the impulse record, using the
     /// nearest output rows at or inside the window; `None` if the window holds fewer than
     /// two rows.
     pub fn mean_pressure(&self, t_a: f64, t_b: f64) -> Option<f64> {

@@ -44,13 +44,13 @@ pub const MAX_ROWS: u64 = 5_000_000;
 /// State of the plastic-collision model at one time (all downward positive, SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlasticState {
-    /// Lagrangian shock position s [m] (undeformed distance from the column's bottom).
+    /// Lagrangian shock position s \[m\] (undeformed distance from the column's bottom).
     pub shock_position: f64,
     /// Target velocity v_t [m/s].
     pub target_velocity: f64,
-    /// Stress just behind the shock σ_D [Pa] (Eq. 21c).
+    /// Stress just behind the shock σ_D \[Pa\] (Eq. 21c).
     pub shock_stress: f64,
-    /// Pressure on the target [Pa]: M_t v̇_t (free) or σ_D (fixed).
+    /// Pressure on the target \[Pa\]: M_t v̇_t (free) or σ_D (fixed).
     pub target_pressure: f64,
     /// Areal impulse received by the target I_t [N·s/m²].
     pub target_impulse: f64,
@@ -67,7 +67,7 @@ pub struct PlasticCollision {
 }
 
 impl PlasticCollision {
-    /// Column of `material` with height `height` H [m] moving at `v0` [m/s] onto `target`.
+    /// Column of `material` with height `height` H \[m\] moving at `v0` [m/s] onto `target`.
     pub fn new(
         material: &FoamMaterial,
         v0: f64,
@@ -97,7 +97,7 @@ impl PlasticCollision {
         self.column_areal_mass() * self.v0
     }
 
-    /// Time constant τ = ε_D M_t/(2ρ_m v0) [s] of the free-target solution (`None` for a
+    /// Time constant τ = ε_D M_t/(2ρ_m v0) \[s\] of the free-target solution (`None` for a
     /// fixed target, τ = ∞).
     pub fn time_constant(&self) -> Option<f64> {
         self.target_mass
@@ -105,7 +105,7 @@ impl PlasticCollision {
     }
 
     /// Analytic time at which the shock reaches the top, t_ss = (ε_D H/v0)(1 + M_s/(2M_t))
-    /// [s] (Eq. 23 in dimensional form; ε_D H/v0 for a fixed target).
+    /// \[s\] (Eq. 23 in dimensional form; ε_D H/v0 for a fixed target).
     pub fn end_time(&self) -> f64 {
         let base = self.eps_d * self.height / self.v0;
         match self.target_mass {
@@ -115,7 +115,7 @@ impl PlasticCollision {
     }
 
     /// Right-hand side of Eqs. (21a–c): returns (v̇_t, ṡ, target pressure) for target
-    /// velocity `v_t` [m/s] and shock position `s` [m].
+    /// velocity `v_t` [m/s] and shock position `s` \[m\].
     pub fn rates(&self, v_t: f64, s: f64) -> (f64, f64, f64) {
         let u = self.v0 - v_t;
         let c_pl = u / self.eps_d;
@@ -129,7 +129,7 @@ impl PlasticCollision {
         }
     }
 
-    /// Analytic state at time `t` [s] (see the module docs). Times are clamped to
+    /// Analytic state at time `t` \[s\] (see the module docs). Times are clamped to
     /// [0, end_time]; after the end the stress and pressure are reported as 0.
     pub fn state(&self, t: f64) -> PlasticState {
         let t_end = self.end_time();
@@ -165,7 +165,7 @@ impl PlasticCollision {
         st
     }
 
-    /// One classical RK4 step of length `h` [s] of the state (v_t, s, J), J the target
+    /// One classical RK4 step of length `h` \[s\] of the state (v_t, s, J), J the target
     /// impulse.
     fn rk4(&self, y: [f64; 3], h: f64) -> [f64; 3] {
         let f = |y: [f64; 3]| {
@@ -208,16 +208,16 @@ impl PlasticCollision {
 pub struct OdeHistory {
     /// The common history (pressure = interval-averaged pressure on the target).
     pub history: FoamHistory,
-    /// Lagrangian shock position s [m] at each row.
+    /// Lagrangian shock position s \[m\] at each row.
     pub shock_position: Vec<f64>,
-    /// Stress just behind the shock σ_D [Pa] at each row (Eq. 21c; instantaneous value, at
+    /// Stress just behind the shock σ_D \[Pa\] at each row (Eq. 21c; instantaneous value, at
     /// the last row the limit just before the shock reaches the top).
     pub shock_stress: Vec<f64>,
 }
 
-/// Integrate the plastic-collision model (Eqs. 21a–c) of a column of height `height` H [m]
+/// Integrate the plastic-collision model (Eqs. 21a–c) of a column of height `height` H \[m\]
 /// of `material` moving at `v0` [m/s] onto `target`, from first contact until the shock
-/// reaches the top (s = H), with rows every `output_interval` [s] plus one at the end time.
+/// reaches the top (s = H), with rows every `output_interval` \[s\] plus one at the end time.
 ///
 /// The history's `reached_steady` is true and `end_time` is the time at which s = H
 /// (found by bisection on the last RK4 step to round-off).

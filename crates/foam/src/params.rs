@@ -20,9 +20,9 @@ pub struct FoamMaterial {
     pub rho_max: f64,
     /// Normal contact stiffness between particles K_n [N/m].
     pub kn: f64,
-    /// Out-of-plane thickness of the discs b [m].
+    /// Out-of-plane thickness of the discs b \[m\].
     pub thickness: f64,
-    /// Particle diameter D [m] (sets the default shock width 10 D of the FE model).
+    /// Particle diameter D \[m\] (sets the default shock width 10 D of the FE model).
     pub diameter: f64,
 }
 
@@ -85,7 +85,7 @@ impl FoamMaterial {
         closed::densification_strain(self.rel_density, self.rho_max)
     }
 
-    /// Modulus of the densified foam E = 3√3 K_n/(4b) [Pa] (Eq. 16).
+    /// Modulus of the densified foam E = 3√3 K_n/(4b) \[Pa\] (Eq. 16).
     pub fn modulus(&self) -> Result<f64, FoamError> {
         self.validate()?;
         closed::foam_modulus(self.kn, self.thickness)
@@ -105,14 +105,14 @@ impl FoamMaterial {
         Ok(v_bar * (self.kn / (self.rho_s * self.thickness)).sqrt())
     }
 
-    /// Areal mass of a column of height `height` [m]: M_s = ρ̄ρ_s H [kg/m²] (§4).
+    /// Areal mass of a column of height `height` \[m\]: M_s = ρ̄ρ_s H [kg/m²] (§4).
     pub fn areal_mass(&self, height: f64) -> Result<f64, FoamError> {
         self.validate()?;
         positive("height", height)?;
         Ok(self.density() * height)
     }
 
-    /// Column height [m] that gives the areal mass `areal_mass` [kg/m²]: H = M_s/(ρ̄ρ_s).
+    /// Column height \[m\] that gives the areal mass `areal_mass` [kg/m²]: H = M_s/(ρ̄ρ_s).
     pub fn height_for_areal_mass(&self, areal_mass: f64) -> Result<f64, FoamError> {
         self.validate()?;
         positive("areal_mass", areal_mass)?;
@@ -159,9 +159,9 @@ impl Target {
 /// Extent of the foam column.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Column {
-    /// A column of initial (undeformed) height H [m] with a free top (problem B).
+    /// A column of initial (undeformed) height H \[m\] with a free top (problem B).
     Finite {
-        /// Initial height H [m].
+        /// Initial height H \[m\].
         height: f64,
     },
     /// A column that behaves as semi-infinite for the duration of the run (problem A):

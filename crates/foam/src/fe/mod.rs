@@ -96,7 +96,7 @@ pub struct FeConfig {
     /// Number of elements N of the column (finite: over H; semi-infinite: over the derived
     /// meshed length). At least 2.
     pub elements: usize,
-    /// Shock width w [m] that sets the viscosity through Eq. (A6); `None`: 10 D.
+    /// Shock width w \[m\] that sets the viscosity through Eq. (A6); `None`: 10 D.
     pub shock_width: Option<f64>,
     /// Factor on the modulus of Eq. (16) [-], > 0; large values approach E → ∞.
     pub modulus_scale: f64,
@@ -112,7 +112,7 @@ pub struct FeConfig {
     pub stop_at_steady: bool,
     /// Steady-state tolerance on the target impulse, relative to I_0 [-], > 0.
     pub steady_tolerance: f64,
-    /// Hold time of the steady-state test [s]; `None`: the default of the module docs.
+    /// Hold time of the steady-state test \[s\]; `None`: the default of the module docs.
     pub steady_hold: Option<f64>,
     /// Largest allowed (time steps × elements) of one run, > 0.
     pub max_work: f64,
@@ -192,28 +192,28 @@ pub struct FeSetup {
     pub density: f64,
     /// Densification strain ε_D [-] (Eq. 12).
     pub eps_d: f64,
-    /// Elastic modulus E [Pa] (Eq. 16 × modulus_scale).
+    /// Elastic modulus E \[Pa\] (Eq. 16 × modulus_scale).
     pub modulus: f64,
-    /// Static strength σ_c = σ_pl [Pa] (Eq. A5).
+    /// Static strength σ_c = σ_pl \[Pa\] (Eq. A5).
     pub plateau: f64,
-    /// Shock width w [m].
+    /// Shock width w \[m\].
     pub shock_width: f64,
     /// Viscosity η = w ρ_m v0/ε_D [Pa·s] (Eq. A6).
     pub viscosity: f64,
     /// Lagrangian elastic wave speed c_L = sqrt(E/ρ_m) [m/s].
     pub wave_speed: f64,
-    /// Meshed (undeformed) column length L [m].
+    /// Meshed (undeformed) column length L \[m\].
     pub column_length: f64,
-    /// Element length h = L/N [m].
+    /// Element length h = L/N \[m\].
     pub element_length: f64,
-    /// Time step Δt [s] (≤ courant·(h/c_L)·(sqrt(1 + b1²) − b1), a whole fraction of the
+    /// Time step Δt \[s\] (≤ courant·(h/c_L)·(sqrt(1 + b1²) − b1), a whole fraction of the
     /// output interval).
     pub dt: f64,
     /// Time steps per output interval.
     pub steps_per_output: u64,
     /// Number of output intervals (rows − 1) to the end time.
     pub outputs: u64,
-    /// Hold time of the steady-state test [s].
+    /// Hold time of the steady-state test \[s\].
     pub steady_hold: f64,
 }
 
@@ -309,8 +309,8 @@ pub fn fe_setup(
 }
 
 /// Run the FE foam model: a column of `material` moving at `v0` [m/s] (in −x2) hits
-/// `target` at t = 0; rows every `output_interval` [s] up to the first output time
-/// ≥ `end_time` [s], or earlier at steady state if `cfg.stop_at_steady` (finite columns).
+/// `target` at t = 0; rows every `output_interval` \[s\] up to the first output time
+/// ≥ `end_time` \[s\], or earlier at steady state if `cfg.stop_at_steady` (finite columns).
 ///
 /// See the module docs for the model, the time step and the sign conventions.
 pub fn run_fe(
@@ -378,7 +378,6 @@ pub fn run_fe(
         }
     }
     hist.steps = solver.steps;
-    debug_assert!(solver.current_length() > 0.0 || solver.elements() == 0);
     Ok(hist)
 }
 

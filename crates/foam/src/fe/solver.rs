@@ -7,9 +7,9 @@
 /// Material constants of one run, as used by the element update.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ElementLaw {
-    /// Elastic modulus E [Pa] (Eq. 16 × modulus_scale).
+    /// Elastic modulus E \[Pa\] (Eq. 16 × modulus_scale).
     pub modulus: f64,
-    /// Static strength σ_c = σ_pl [Pa] (Eq. A5).
+    /// Static strength σ_c = σ_pl \[Pa\] (Eq. A5).
     pub plateau: f64,
     /// Lock-up plastic strain ε_D [-] (nominal; Eq. A5's −ln(1 − ε_D) in log strain).
     pub eps_d: f64,
@@ -27,7 +27,7 @@ impl ElementLaw {
     ///
     /// `eps` is the total nominal compressive strain at the new time, `dv` the velocity of
     /// the element's top node minus that of its bottom node (x2, half step), `eps_p` the
-    /// element's plastic strain (updated in place). Returns the compressive stress [Pa].
+    /// element's plastic strain (updated in place). Returns the compressive stress \[Pa\].
     ///
     /// * Locked (ε^p == ε_D): σ = E(ε − ε_D) − (b1 ρ_m c_L h)(dv/h), elastic plus the
     ///   linear bulk viscosity that damps element-scale ringing.
@@ -104,9 +104,9 @@ pub(crate) struct Observables {
 pub(crate) struct Solver {
     pub law: ElementLaw,
     pub dt: f64,
-    /// Reference element length h [m].
+    /// Reference element length h \[m\].
     h: f64,
-    /// Node positions x2 [m], N+1.
+    /// Node positions x2 \[m\], N+1.
     x: Vec<f64>,
     /// Node velocities v2 [m/s] at the last half step, N+1.
     v: Vec<f64>,
@@ -165,11 +165,6 @@ impl Solver {
             in_contact: false,
             steps: 0,
         }
-    }
-
-    /// Number of elements.
-    pub fn elements(&self) -> usize {
-        self.eps_p.len()
     }
 
     /// One central-difference step (Δt constant):
@@ -267,15 +262,60 @@ impl Solver {
             kinetic_energy: k,
         }
     }
+}
 
-    /// Current length of the column x_N − x_0 [m].
-    pub fn current_length(&self) -> f64 {
-        self.x[self.x.len() - 1] - self.x[0]
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law() -> ElementLaw {
+        let (e, eta, dt) = (1e9, 1e3, 1e-7);
+        ElementLaw {
+            modulus: e,
+            plateau: 1e6,
+            eps_d: 0.5,
+            relax: 1.0 / (1.0 + e * dt / eta),
+            inv_modulus: 1.0 / e,
+            damping_rate: 0.0,
+        }
     }
 
-    /// Number of locked (fully densified) elements.
-    #[allow(dead_code)]
-    pub fn locked_elements(&self) -> usize {
-        self.eps_p.iter().filter(|&&e| e >= self.law.eps_d).count()
+    #[test]
+    fn elastic_below_plateau_and_backward_euler_above() {
+        let l = law();
+        let mut ep = 0.0;
+        assert_eq!(l.stress(5e-4, 0.0, &mut ep), 5e5);
+        assert_eq!(ep, 0.0);
+        // Over-stress: σ − σ_c = (σ* − σ_c)/(1 + EΔt/η) and σ = E(ε − ε^p) afterwards.
+        let s = l.stress(0.1, 0.0, &mut ep);
+        let trial = 1e8;
+        assert!((s - (1e6 + (trial - 1e6) * l.relax)).abs() < 1e-6 * s);
+        assert!((s - l.modulus * (0.1 - ep)).abs() < 1e-6 * s);
+        // Tension flows symmetrically.
+        let mut ep2 = 0.0;
+        let st = l.stress(-0.1, 0.0, &mut ep2);
+        assert!((st + s).abs() < 1e-6 * s && (ep2 + ep).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lock_up_is_permanent_and_elastic() {
+        let l = law();
+        let mut ep = 0.49;
+        let s = l.stress(0.9, 0.0, &mut ep);
+        assert_eq!(ep, l.eps_d);
+        assert_eq!(s, l.modulus * (0.9 - 0.5));
+        // Once locked, no more flow, in compression or tension.
+        assert_eq!(l.stress(0.4, 0.0, &mut ep), l.modulus * (0.4 - 0.5));
+        assert_eq!(ep, l.eps_d);
+    }
+
+    #[test]
+    fn compensated_sum() {
+        let mut s = Sum::default();
+        s.add(1.0);
+        for _ in 0..1000 {
+            s.add(1e-17);
+        }
+        assert!((s.value() - (1.0 + 1e-14)).abs() < 1e-16);
     }
 }
