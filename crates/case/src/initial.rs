@@ -244,7 +244,7 @@ fn atom_line(content: &str, line: usize, diameter: f64) -> Result<ImportedDisc, 
             }
         }
     }
-    if !((d - diameter).abs() <= DIAMETER_REL_TOL * diameter) {
+    if (d - diameter).abs() > DIAMETER_REL_TOL * diameter {
         return Err(CaseError::WrongDiameter {
             line,
             found: d,
@@ -415,7 +415,7 @@ pub fn validate_column(
                 allowed: format!("{x_lo} m <= x {upper} {x_hi} m"),
             });
         }
-        if !(y >= half) {
+        if y.is_nan() || y < half {
             return Err(CaseError::BelowTarget {
                 line: d.line,
                 y,
