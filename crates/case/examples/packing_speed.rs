@@ -1,10 +1,12 @@
-//! Time `generate_column` for 10⁶ discs at ρ̄ = 0.5 and 0.2 (W = 1000 D, walls).
+//! Time `generate_column` for 10⁶ discs at ρ̄ = 0.5 and 0.2 (W = 1000 D, walls), then the
+//! LAMMPS data round trip and `validate_column` on the first packing.
 //!
 //! Run: `cargo run --release -p sandslug-case --example packing_speed`
 //! Optional arguments: disc count and densities, e.g. `-- 200000 0.5 0.55`.
 
 use std::time::Instant;
 
+use case::initial::{parse_lammps_data, validate_column, write_lammps_data};
 use case::packing::{generate_column_with_stats, Lateral, PackingSpec};
 
 fn main() {
@@ -16,6 +18,7 @@ fn main() {
         vec![0.5, 0.2]
     };
     let width = 1000.0;
+    let mut first = None;
     for rel_density in densities {
         let height = count * std::f64::consts::FRAC_PI_4 / (rel_density * width);
         let spec = PackingSpec {
@@ -45,8 +48,29 @@ fn main() {
                     s.order_final,
                     s.order_limit
                 );
+                first.get_or_insert((pos, width));
             }
             Err(e) => println!("rho={rel_density}: error: {e}"),
         }
+    }
+    if let Some((pos, width)) = first {
+        let d = 2e-4;
+        let metres: Vec<[f64; 2]> = pos.iter().map(|p| [p[0] * d, p[1] * d]).collect();
+        let t = Instant::now();
+        let text = write_lammps_data(&metres, d, 2700.0, [0.0, width * d], [-2.0 * d, 1.0]);
+        let t_write = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let discs = parse_lammps_data(&text, d).expect("round trip parses");
+        let t_parse = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        validate_column(&discs, d, width * d, Lateral::Walls).expect("valid column");
+        let t_validate = t.elapsed().as_secs_f64();
+        let exact = discs.iter().zip(&metres).all(|(a, b)| a.pos == *b);
+        println!(
+            "LAMMPS data of {} discs ({:.0} MB): write {t_write:.2} s, parse {t_parse:.2} s, \
+             validate {t_validate:.2} s, round trip exact: {exact}",
+            discs.len(),
+            text.len() as f64 / 1e6
+        );
     }
 }

@@ -58,11 +58,12 @@ pub enum CaseError {
         max: usize,
     },
 
-    /// No start lattice with all centre distances above 1 D fits the column.
+    /// No start lattice with all centre distances above 1 D fits the column (only small
+    /// columns near the density limit, where the D/2 margins take much of the area).
     #[error(
-        "cannot place {count} non-touching discs of diameter 1 D in a column of width {width} D \
-         and height {height} D (closest possible start spacing {spacing:.6} D, need more than \
-         1 D): lower rel_density or enlarge the column"
+        "no start lattice places {count} non-touching discs of diameter 1 D in a column of \
+         width {width} D and height {height} D (its closest spacing is {spacing:.6} D, more than \
+         1 D is needed): lower rel_density or enlarge the column"
     )]
     PackingInfeasible {
         /// Number of discs.

@@ -51,7 +51,8 @@ pub const CONTACT_GAP: f64 = 1e-9;
 /// Contact distance while relaxing: above 1 + [`CONTACT_GAP`] by more than the rounding of the
 /// final shift (at most about 1e-10 D at y = 10⁶ D).
 const SIGMA: f64 = 1.0 + 2e-9;
-/// Largest number of discs the generator builds (it needs about 70 bytes per disc).
+/// Largest number of discs the generator builds (it needs about 100 bytes per disc while
+/// relaxing, 5 GB at the limit).
 pub const MAX_DISCS: usize = 50_000_000;
 /// Largest width or height accepted, in D.
 pub const MAX_EXTENT: f64 = 1e6;
