@@ -38,8 +38,16 @@ pub struct Run {
 impl Run {
     /// Build the world for `positions` [m] and evaluate the initial forces.
     pub fn new(case: Case, positions: &[[f64; 2]]) -> Result<Run, CaseError> {
+        Self::with_pipeline(case, positions, Pipeline::new())
+    }
+
+    /// As [`Run::new`] with a given pipeline (e.g. one with a stage clock).
+    pub fn with_pipeline(
+        case: Case,
+        positions: &[[f64; 2]],
+        mut pipe: Pipeline,
+    ) -> Result<Run, CaseError> {
         let mut world = build_world(&case, positions)?;
-        let mut pipe = Pipeline::new();
         pipe.prepare(&mut world)?;
         let dt = world.dt;
         let steps_per_output = ((case.output_interval / dt).round() as u64).max(1);
@@ -68,6 +76,11 @@ impl Run {
         run.record_row(0.0);
         run.take_due_profiles();
         Ok(run)
+    }
+
+    /// Seconds per stage so far (zero without a stage clock).
+    pub fn timers(&self) -> dem::StageTimers {
+        self.pipe.timers
     }
 
     /// Total number of steps to the end time.

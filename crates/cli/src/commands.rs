@@ -293,7 +293,8 @@ pub fn bench(threads: Option<usize>, steps: u64, write_data: Option<PathBuf>) ->
             case::setup::time_step(&c).map_err(InputError::Case)?
         );
     }
-    let mut run = Run::new(c, &pos).map_err(InputError::Case)?;
+    let mut run =
+        Run::with_pipeline(c, &pos, dem::Pipeline::with_clock(clock)).map_err(InputError::Case)?;
     let t1 = Instant::now();
     while !run.advance(1000)? {}
     let secs = t1.elapsed().as_secs_f64();
@@ -309,6 +310,15 @@ pub fn bench(threads: Option<usize>, steps: u64, write_data: Option<PathBuf>) ->
         n as f64 * run.world.step as f64 / secs
     );
     println!("rebuilds     {}", run.world.neighbors.builds);
+    let t = run.timers();
+    println!(
+        "stages       integrate {:.3} s, neighbour {:.3} s, pairs {:.3} s, walls+guards {:.3} s, rest {:.3} s",
+        t.integrate,
+        t.neighbor,
+        t.pairs,
+        t.walls,
+        secs - t.integrate - t.neighbor - t.pairs - t.walls
+    );
     println!(
         "state bytes  {:.0} per disc",
         run.world.heap_bytes() as f64 / n as f64
@@ -321,6 +331,12 @@ pub fn bench(threads: Option<usize>, steps: u64, write_data: Option<PathBuf>) ->
         );
     }
     Ok(())
+}
+
+/// Seconds since the first call (the stage clock lent to the engine).
+fn clock() -> f64 {
+    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64()
 }
 
 fn peak_rss_kb() -> Option<u64> {

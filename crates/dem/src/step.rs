@@ -11,8 +11,24 @@ use crate::world::World;
 #[derive(Clone, Debug, Default)]
 pub struct Pipeline {
     pair_stats: Vec<PairStat>,
-    /// Wall-clock-free work counters (rebuilds are also counted in the neighbour list).
+    /// Work counters (rebuilds are also counted in the neighbour list).
     pub counters: Counters,
+    /// Seconds spent per stage, when a clock was given with [`Pipeline::with_clock`].
+    pub timers: StageTimers,
+    clock: Option<fn() -> f64>,
+}
+
+/// Seconds spent in each stage of the step (zero unless a clock was given).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimers {
+    /// Kicks and drift.
+    pub integrate: f64,
+    /// Neighbour rebuilds (binning, sorting, list build, wall candidates).
+    pub neighbor: f64,
+    /// Disc–disc forces.
+    pub pairs: f64,
+    /// Target and side-wall forces and the guards.
+    pub walls: f64,
 }
 
 /// What the pipeline did, for diagnostics.
@@ -28,6 +44,20 @@ impl Pipeline {
     /// A pipeline with empty scratch.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A pipeline that times its stages with `clock` (seconds from any fixed origin). The engine
+    /// never reads the clock itself; the caller lends one.
+    pub fn with_clock(clock: fn() -> f64) -> Self {
+        Pipeline {
+            clock: Some(clock),
+            ..Self::default()
+        }
+    }
+
+    #[inline]
+    fn tick(&self) -> f64 {
+        self.clock.map_or(0.0, |c| c())
     }
 
     /// Build the neighbour list and evaluate the forces of the current state. Called by
@@ -46,6 +76,7 @@ impl Pipeline {
         let h = 0.5 * dt;
         let (hm, hi) = (h / w.mass, h / w.inertia);
 
+        let t0 = self.tick();
         // 1. Half kick with the old forces, drift; the target likewise.
         let drift = integrate::kick_drift(&mut w.particles, hm, hi, dt);
         if let Some(i) = drift.non_finite {
@@ -62,17 +93,23 @@ impl Pipeline {
         w.target.kick(h);
         w.target.drift(dt);
 
+        let t1 = self.tick();
         // 2. Rebuild the neighbour list once a disc (or the target) has used up half the skin.
         let half_skin = 0.5 * w.neighbors.skin;
         if drift.max_disp2.sqrt() > half_skin || (w.target.y - w.target.y_ref).abs() > half_skin {
             self.rebuild(w)?;
         }
+        let t2 = self.tick();
 
         // 3. Forces: disc–disc, then the planes; guards on the result.
         self.forces(w)?;
+        let t3 = self.tick();
 
         // 4. Half kick with the new forces.
         integrate::kick(&mut w.particles, hm, hi);
+        let t4 = self.tick();
+        self.timers.integrate += (t1 - t0) + (t4 - t3);
+        self.timers.neighbor += t2 - t1;
         w.target.kick(h);
         w.impulses.target -= h * w.target.force;
         w.impulses.side -= h * w.side_force;
@@ -97,6 +134,7 @@ impl Pipeline {
     fn forces(&mut self, w: &mut World) -> Result<(), DemError> {
         let d = w.disc.diameter;
         let period = w.walls.lateral.period();
+        let t0 = self.tick();
         pair_forces(
             &mut w.particles,
             &mut w.neighbors.chunks,
@@ -106,6 +144,8 @@ impl Pipeline {
             w.dt,
             &mut self.pair_stats,
         );
+        let t1 = self.tick();
+        self.timers.pairs += t1 - t0;
         let wf = w
             .walls
             .apply(&mut w.particles, &w.target, w.disc.radius(), w.dt);
@@ -122,6 +162,7 @@ impl Pipeline {
             }
         }
         w.pair_contacts = pairs / 2;
+        self.timers.walls += self.tick() - t1;
         let p: &Particles = &w.particles;
         if worst.max_overlap > limit {
             let (i, j) = (worst.at.0 as usize, worst.at.1 as usize);
