@@ -213,10 +213,9 @@ pub fn generate_column_with_stats(
         periodic_x || len[0] >= PERIODIC_MIN_LEN,
         len[1] >= PERIODIC_MIN_LEN,
     ];
-    let region_density = count as f64 * std::f64::consts::FRAC_PI_4 / (len[0] * len[1]);
     let relaxation = if len[0] >= PERIODIC_MIN_LEN
         && len[1] >= PERIODIC_MIN_LEN
-        && region_density >= EVENT_CHAIN_MIN_DENSITY
+        && count as f64 * std::f64::consts::FRAC_PI_4 / (len[0] * len[1]) >= EVENT_CHAIN_MIN_DENSITY
     {
         Relaxation::EventChain
     } else {
@@ -309,12 +308,13 @@ fn rms_about_mean(disp: &[[f64; 2]]) -> f64 {
     (sq / n).sqrt()
 }
 
-/// Lattice order parameter: max over the three lowest Bragg vectors k of the start lattice
-/// with site spacing `dx` and row spacing `dy` (in D) of |(1/N) Σ exp(i k·r)|.
+/// Lattice order parameter: max over four Bragg vectors k of the start lattice with site
+/// spacing `dx` and row spacing `dy` (in D) of |(1/N) Σ exp(i k·r)|.
 ///
-/// The vectors are k = (0, 2π/dy) and (2π/dx, ±π/dy). It is 1 on the full start lattice,
-/// does not change when the packing is shifted, and falls to about 1/√N for a packing that
-/// keeps no memory of the lattice.
+/// The vectors are k = (0, 2π/dy), (2π/dx, ±π/dy) and (4π/dx, 0); they include the shortest
+/// ones of the start lattice whichever way its hexagons are turned. It is 1 on the full
+/// start lattice, does not change when the packing is shifted, and falls to about 1/√N for a
+/// packing that keeps no memory of the lattice.
 pub fn lattice_order(positions: &[[f64; 2]], dx: f64, dy: f64) -> f64 {
     if positions.is_empty() {
         return 0.0;
@@ -324,8 +324,12 @@ pub fn lattice_order(positions: &[[f64; 2]], dx: f64, dy: f64) -> f64 {
         [0.0, tau / dy],
         [tau / dx, 0.5 * tau / dy],
         [tau / dx, -0.5 * tau / dy],
+        [2.0 * tau / dx, 0.0],
     ];
+    // A lattice of one site per row in a zero-width region (W = 1 D between walls) or of one
+    // row in a zero-height one has dx or dy = 0: those vectors do not exist.
     ks.iter()
+        .filter(|k| k[0].is_finite() && k[1].is_finite())
         .map(|k| {
             let (mut re, mut im) = (0.0, 0.0);
             for p in positions {

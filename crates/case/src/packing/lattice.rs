@@ -96,3 +96,58 @@ fn marked(total: usize, k: usize, rng: &mut Pcg64) -> Vec<bool> {
     }
     flags
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// Smallest pair distance, by brute force, minimum image along periodic axes.
+    fn min_distance(pos: &[[f64; 2]], len: [f64; 2], periodic: [bool; 2]) -> f64 {
+        let mut best = f64::INFINITY;
+        for (i, p) in pos.iter().enumerate() {
+            for q in &pos[i + 1..] {
+                let mut d = [p[0] - q[0], p[1] - q[1]];
+                for a in 0..2 {
+                    if periodic[a] {
+                        d[a] -= len[a] * (d[a] / len[a]).round();
+                    }
+                }
+                best = best.min(d[0].hypot(d[1]));
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn spacing_never_overstates_the_nearest_neighbour_distance() {
+        let mut rng = Pcg64::seed_from_u64(1);
+        let cases = [
+            (50, [9.0, 9.0], [false, false]),
+            (50, [9.0, 9.0], [true, true]),
+            (37, [7.3, 11.1], [true, true]),
+            (61, [12.0, 5.0], [true, true]),
+            (12, [0.0, 20.0], [false, false]),
+            (30, [3.0, 40.0], [false, true]),
+            (20, [15.0, 0.0], [false, false]),
+            (9, [2.5, 2.5], [true, true]),
+        ];
+        for (count, len, periodic) in cases {
+            let lattice = Lattice::choose(count, len, periodic);
+            let pos = lattice.sites(count, len, &mut rng);
+            assert_eq!(pos.len(), count);
+            for p in &pos {
+                for a in 0..2 {
+                    assert!(p[a] >= 0.0 && p[a] <= len[a], "{p:?} outside {len:?}");
+                    assert!(!periodic[a] || p[a] < len[a]);
+                }
+            }
+            let d = min_distance(&pos, len, periodic);
+            assert!(
+                d >= lattice.spacing - 1e-12,
+                "{count} sites in {len:?} {periodic:?}: spacing {} but pairs at {d}",
+                lattice.spacing
+            );
+        }
+    }
+}
