@@ -478,12 +478,12 @@ fn find_overlap(
         (cx, cy)
     };
     let key = |cx: u64, cy: u64| (cy << 32) | cx;
-    let mut order: Vec<(u64, u32)> = discs
+    let mut order: Vec<(u64, usize)> = discs
         .iter()
         .enumerate()
         .map(|(i, d)| {
             let (cx, cy) = cell(d.pos);
-            (key(cx, cy), i as u32)
+            (key(cx, cy), i)
         })
         .collect();
     order.sort_unstable();
@@ -518,7 +518,6 @@ fn find_overlap(
                     continue;
                 };
                 for &(_, j) in &order[s..e] {
-                    let j = j as usize;
                     if j == i {
                         continue;
                     }
