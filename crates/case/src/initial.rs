@@ -110,12 +110,12 @@ pub fn parse_lammps_data(text: &str, diameter: f64) -> Result<Vec<ImportedDisc>,
     let mut declared: Option<(u64, usize)> = None;
     let mut atoms_line: Option<usize> = None;
     let mut discs = Vec::new();
+    // Anything besides the title line.
     let mut any_content = false;
     for (index, raw) in text.lines().enumerate() {
         let line = index + 1;
         let (content, comment) = raw.split_once('#').unwrap_or((raw, ""));
         if index == 0 {
-            any_content = !content.trim().is_empty();
             continue; // the title line
         }
         let mut tokens = content.split_whitespace();

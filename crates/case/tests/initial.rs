@@ -69,15 +69,9 @@ fn reads_a_gen_column_style_file() {
 
 #[test]
 fn lammps_structure_errors() {
-    for empty in ["", "\n\n  \n", "title only\n"] {
+    for empty in ["", "\n\n  \n", "title only\n", "title\n\n# a comment\n"] {
         let e = parse_lammps_data(empty, D).unwrap_err();
-        assert!(
-            matches!(
-                e,
-                CaseError::EmptyInput { .. } | CaseError::MissingAtomsSection
-            ),
-            "{empty:?}: {e}"
-        );
+        assert!(matches!(e, CaseError::EmptyInput { .. }), "{empty:?}: {e}");
     }
     assert_eq!(
         lammps_err(""),
