@@ -7,12 +7,15 @@ use crate::spec::{Case, Sides, TargetSpec};
 use dem::{ContactModel, ContactSpec, Disc, Lateral, Surface, TargetKind, Vec2, World, WorldSpec};
 
 /// Overlap (over D) above which the engine stops a run as unstable: 20% of D, or 1.5 times the
-/// largest overlap a single disc reaches hitting a rigid wall head-on at v0 (v0/ω_0 with
-/// ω_0 = sqrt(K_n/m_p), undamped) when that is larger — at the paper's v0 = 500 m/s a lone disc
-/// already overlaps the target by about 0.23 D, at v̄0 = 0.6 by about 0.45 D. Capped at 0.9 D.
+/// largest overlap of a head-on disc–disc collision at the closing speed 2v0 (a disc rebounding
+/// from the target meets an incoming one: 2v0/sqrt(2K_n/m_p) = √2·v0/ω_0 with ω_0 =
+/// sqrt(K_n/m_p), undamped) when that is larger — at the paper's v0 = 500 m/s a lone disc already
+/// overlaps the target by about 0.23 D, and with e = 0.99 (paper Figs. 6–8) disc pairs in the
+/// column reach 0.42 D, at Δt = t_c/10 and t_c/33 alike (physical, not an instability). Capped
+/// at 0.9 D.
 pub fn max_overlap_fraction(case: &Case) -> f64 {
     let omega0 = (case.kn / case.disc_mass()).sqrt();
-    (1.5 * case.v0 / omega0 / case.diameter).clamp(0.2, 0.9)
+    (1.5 * std::f64::consts::SQRT_2 * case.v0 / omega0 / case.diameter).clamp(0.2, 0.9)
 }
 
 /// The packing generator's lateral mode for a case.
