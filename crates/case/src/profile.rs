@@ -38,7 +38,8 @@ pub fn strip_profile(w: &World, v0: f64, t_bar: f64) -> Profile {
     for i in 0..p.n_local {
         let k = ((p.y[i] - base) / h).floor();
         if k >= 0.0 && (k as usize) < n {
-            sum[k as usize] += p.vy[i];
+            // Normalised per disc, so a strip of discs all at −v0 reads −1 exactly.
+            sum[k as usize] += p.vy[i] / v0;
             cnt[k as usize] += 1;
         }
     }
@@ -46,7 +47,7 @@ pub fn strip_profile(w: &World, v0: f64, t_bar: f64) -> Profile {
         .filter(|&k| cnt[k] > 0)
         .map(|k| Strip {
             x2_over_d: (base + (k as f64 + 0.5) * h) / d,
-            v2_over_v0: sum[k] / cnt[k] as f64 / v0,
+            v2_over_v0: sum[k] / cnt[k] as f64,
             count: cnt[k],
         })
         .collect();
