@@ -12,12 +12,37 @@ pub struct DriftStat {
     pub max_disp2: f64,
     /// Index of the first disc with a non-finite position or velocity, if any.
     pub non_finite: Option<usize>,
+    /// A non-frozen disc has strayed from free flight far enough to reach a frozen one.
+    pub frontier: bool,
+}
+
+/// The free-flight frontier: discs above `y_star` [m] are frozen and have moved by exactly
+/// `shift` [m] since the last rebuild. A non-frozen disc i can reach a frozen one only once
+/// |d_i − shift| ≥ y_star − y_ref_i − D.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frontier {
+    /// Height above which untouched discs were frozen at the rebuild [m].
+    pub y_star: f64,
+    /// Displacement of the free flight since the rebuild [m].
+    pub shift: (f64, f64),
+    /// Disc diameter plus a round-off margin [m].
+    pub reach: f64,
+    /// Squared round-off tolerance on the deviation from free flight [m²] ((1e-11 D)², far below
+    /// the generator's 1e-9 D gap between discs).
+    pub tol2: f64,
 }
 
 /// v += ½Δt·F/m, ω += ½Δt·τ/I, then x += Δt·v. Returns the largest squared displacement since the
-/// last rebuild and the first non-finite disc, if any. Deterministic (max and first index do not
-/// depend on the order of reduction).
-pub fn kick_drift(p: &mut Particles, half_dt_m: f64, half_dt_i: f64, dt: f64) -> DriftStat {
+/// last rebuild among the non-frozen discs, whether one of them crossed the [`Frontier`], and the
+/// first non-finite disc, if any. Deterministic (max, or and first index do not depend on the
+/// order of reduction).
+pub fn kick_drift(
+    p: &mut Particles,
+    half_dt_m: f64,
+    half_dt_i: f64,
+    dt: f64,
+    fr: Frontier,
+) -> DriftStat {
     let n = p.n_local;
     let Particles {
         x,
@@ -30,6 +55,7 @@ pub fn kick_drift(p: &mut Particles, half_dt_m: f64, half_dt_i: f64, dt: f64) ->
         tq,
         x_ref,
         y_ref,
+        frozen,
         ..
     } = p;
     x[..n]
@@ -47,6 +73,7 @@ pub fn kick_drift(p: &mut Particles, half_dt_m: f64, half_dt_i: f64, dt: f64) ->
                 &tq[lo..lo + x.len()],
             );
             let (xr, yr) = (&x_ref[lo..lo + x.len()], &y_ref[lo..lo + x.len()]);
+            let fz = &frozen[lo..lo + x.len()];
             let mut st = DriftStat::default();
             for k in 0..x.len() {
                 vx[k] += half_dt_m * fx[k];
@@ -56,6 +83,20 @@ pub fn kick_drift(p: &mut Particles, half_dt_m: f64, half_dt_i: f64, dt: f64) ->
                 y[k] += dt * vy[k];
                 let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
                 let d2 = dx * dx + dy * dy;
+                if fz[k] {
+                    if !d2.is_finite() && st.non_finite.is_none() {
+                        st.non_finite = Some(lo + k);
+                    }
+                    continue;
+                }
+                let (ex, ey) = (dx - fr.shift.0, dy - fr.shift.1);
+                // Discs within D of the frontier are untouched and fly with the frozen ones: they
+                // may not deviate beyond round-off. The others may stray up to their clearance.
+                let clearance = fr.y_star - yr[k] - fr.reach;
+                let e2 = ex * ex + ey * ey;
+                if e2 > fr.tol2 && (clearance <= 0.0 || e2 >= clearance * clearance) {
+                    st.frontier = true;
+                }
                 if d2 > st.max_disp2 {
                     st.max_disp2 = d2;
                 }
@@ -68,6 +109,7 @@ pub fn kick_drift(p: &mut Particles, half_dt_m: f64, half_dt_i: f64, dt: f64) ->
         })
         .reduce(DriftStat::default, |a, b| DriftStat {
             max_disp2: a.max_disp2.max(b.max_disp2),
+            frontier: a.frontier || b.frontier,
             non_finite: match (a.non_finite, b.non_finite) {
                 (Some(i), Some(j)) => Some(i.min(j)),
                 (i, j) => i.or(j),

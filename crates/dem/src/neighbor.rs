@@ -74,6 +74,8 @@ pub struct NeighborList {
     pub grid: Grid,
     /// Number of rebuilds so far.
     pub builds: u64,
+    /// Discs frozen in free flight at the last rebuild.
+    pub frozen: usize,
     spare: Vec<ListChunk>,
     cell_start: Vec<u32>,
     cell_of: Vec<u32>,
@@ -106,8 +108,14 @@ impl NeighborList {
 
     /// Re-bin, re-sort the particles by cell and rebuild the list, carrying each pair's
     /// tangential history across by stable id. `period` is the lateral period for periodic
-    /// sides (positions are wrapped into [0, period) first).
-    pub fn rebuild(&mut self, p: &mut Particles, period: Option<f64>) -> Result<(), DemError> {
+    /// sides (positions are wrapped into [0, period) first). Untouched discs above
+    /// `frozen_above` [m] are frozen: they get no entries and appear in no one's entries.
+    pub fn rebuild(
+        &mut self,
+        p: &mut Particles,
+        period: Option<f64>,
+        frozen_above: f64,
+    ) -> Result<(), DemError> {
         let n = p.n_local;
         if let Some(w) = period {
             for x in p.x.iter_mut() {
@@ -116,6 +124,13 @@ impl NeighborList {
         }
         self.grid = self.make_grid(p, period)?;
         self.sort(p);
+        let mut frozen = 0;
+        for i in 0..n {
+            let f = p.untouched[i] && p.y[i] > frozen_above;
+            p.frozen[i] = f;
+            frozen += f as usize;
+        }
+        self.frozen = frozen;
         self.build_lists(p);
         p.x_ref.copy_from_slice(&p.x);
         p.y_ref.copy_from_slice(&p.y);
@@ -232,7 +247,7 @@ impl NeighborList {
             old_ids: &self.old_ids,
             perm: &self.perm,
         };
-        let (x, y, id) = (&p.x, &p.y, &p.id);
+        let (x, y, id, frozen) = (&p.x, &p.y, &p.id, &p.frozen);
         self.chunks
             .par_iter_mut()
             .enumerate()
@@ -244,6 +259,10 @@ impl NeighborList {
                 chunk.xi.clear();
                 chunk.start.push(0);
                 for i in lo..hi {
+                    if frozen[i] {
+                        chunk.start.push(chunk.nbr.len() as u32);
+                        continue;
+                    }
                     let (xi, yi) = (x[i], y[i]);
                     let (cx, cy) = g.cell_xy(xi, yi);
                     let old_i = carry.perm[i] as usize;
@@ -262,7 +281,7 @@ impl NeighborList {
                             let cell = ny as usize * g.nx + nx as usize;
                             let (a, b) = (cell_start[cell] as usize, cell_start[cell + 1] as usize);
                             for j in a..b {
-                                if j == i {
+                                if j == i || frozen[j] {
                                     continue;
                                 }
                                 let mut ddx = x[j] - xi;

@@ -42,6 +42,7 @@ pub fn pair_forces(
         fx,
         fy,
         tq,
+        untouched,
         ..
     } = p;
     let (x, y, vx, vy, omega) = (&x[..], &y[..], &vx[..], &vy[..], &omega[..]);
@@ -52,9 +53,10 @@ pub fn pair_forces(
         .zip(fx[..n].par_chunks_mut(CHUNK))
         .zip(fy[..n].par_chunks_mut(CHUNK))
         .zip(tq[..n].par_chunks_mut(CHUNK))
+        .zip(untouched[..n].par_chunks_mut(CHUNK))
         .zip(stats.par_iter_mut())
         .enumerate()
-        .for_each(|(c, ((((list, fx), fy), tq), stat))| {
+        .for_each(|(c, (((((list, fx), fy), tq), untouched), stat))| {
             let lo = c * CHUNK;
             let mut st = PairStat::default();
             for k in 0..fx.len() {
@@ -64,6 +66,7 @@ pub fn pair_forces(
                 let wi = omega[i];
                 let mut f = Vec2::ZERO;
                 let mut t = 0.0;
+                let mut touching = false;
                 let (a, b) = (list.start[k] as usize, list.start[k + 1] as usize);
                 for e in a..b {
                     let j = list.nbr[e] as usize;
@@ -86,6 +89,7 @@ pub fn pair_forces(
                     f += fc;
                     t += radius * ft;
                     st.contacts += 1;
+                    touching = true;
                     if overlap > st.max_overlap {
                         st.max_overlap = overlap;
                         st.at = (i as u32, j as u32);
@@ -94,6 +98,9 @@ pub fn pair_forces(
                 fx[k] = f.x;
                 fy[k] = f.y;
                 tq[k] = t;
+                if touching {
+                    untouched[k] = false;
+                }
             }
             *stat = st;
         });

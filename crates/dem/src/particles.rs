@@ -66,6 +66,12 @@ pub struct Particles {
     pub tq: Vec<f64>,
     /// Tangential history of each disc's contact with each wall [m] (0 when not in contact).
     pub wall_xi: Vec<[f64; N_WALLS]>,
+    /// True while a disc has never touched anything and still moves with the column's initial
+    /// velocity (free flight).
+    pub untouched: Vec<bool>,
+    /// True when the disc is in free flight far enough from every disturbance that it cannot be
+    /// reached before the next rebuild: it has no neighbour entries and is only drifted.
+    pub frozen: Vec<bool>,
     /// x1 positions at the last neighbour rebuild [m].
     pub x_ref: Vec<f64>,
     /// x2 positions at the last neighbour rebuild [m].
@@ -90,6 +96,8 @@ impl Particles {
             fy: vec![0.0; n],
             tq: vec![0.0; n],
             wall_xi: vec![[0.0; N_WALLS]; n],
+            untouched: vel.iter().map(|v| *v == vel[0]).collect(),
+            frozen: vec![false; n],
             x_ref: pos.iter().map(|p| p.x).collect(),
             y_ref: pos.iter().map(|p| p.y).collect(),
             n_local: n,
@@ -138,6 +146,8 @@ impl Particles {
         apply(&mut self.y_ref, perm, &mut s.f);
         apply(&mut self.wall_xi, perm, &mut s.w);
         apply(&mut self.id, perm, &mut s.u);
+        apply(&mut self.untouched, perm, &mut s.b);
+        apply(&mut self.frozen, perm, &mut s.b);
     }
 
     /// Index of the disc with stable id `id`, if present (linear search; for tests and tools).
@@ -152,4 +162,5 @@ pub struct PermuteScratch {
     f: Vec<f64>,
     w: Vec<[f64; N_WALLS]>,
     u: Vec<u32>,
+    b: Vec<bool>,
 }

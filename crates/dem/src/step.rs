@@ -78,7 +78,14 @@ impl Pipeline {
 
         let t0 = self.tick();
         // 1. Half kick with the old forces, drift; the target likewise.
-        let drift = integrate::kick_drift(&mut w.particles, hm, hi, dt);
+        w.free_shift += w.free_velocity * dt;
+        let frontier = integrate::Frontier {
+            y_star: w.frozen_above,
+            shift: (w.free_shift.x, w.free_shift.y),
+            reach: w.disc.diameter * (1.0 + 1e-9),
+            tol2: (1e-11 * w.disc.diameter).powi(2),
+        };
+        let drift = integrate::kick_drift(&mut w.particles, hm, hi, dt, frontier);
         if let Some(i) = drift.non_finite {
             let p = &w.particles;
             return Err(DemError::NonFinite {
@@ -96,7 +103,11 @@ impl Pipeline {
         let t1 = self.tick();
         // 2. Rebuild the neighbour list once a disc (or the target) has used up half the skin.
         let half_skin = 0.5 * w.neighbors.skin;
-        if drift.max_disp2.sqrt() > half_skin || (w.target.y - w.target.y_ref).abs() > half_skin {
+        //    Frozen discs move rigidly; the rest must not stray towards them (the frontier).
+        if drift.max_disp2.sqrt() > half_skin
+            || (w.target.y - w.target.y_ref).abs() > half_skin
+            || drift.frontier
+        {
             self.rebuild(w)?;
         }
         let t2 = self.tick();
@@ -122,7 +133,14 @@ impl Pipeline {
 
     fn rebuild(&mut self, w: &mut World) -> Result<(), DemError> {
         let period = w.walls.lateral.period();
-        w.neighbors.rebuild(&mut w.particles, period)?;
+        w.frozen_above = if w.free_flight {
+            frontier_height(w)
+        } else {
+            f64::INFINITY
+        };
+        w.free_shift = crate::math::Vec2::ZERO;
+        w.neighbors
+            .rebuild(&mut w.particles, period, w.frozen_above)?;
         check_escape(w)?;
         w.walls
             .rebuild(&w.particles, &w.target, w.disc.radius(), w.neighbors.skin);
@@ -186,6 +204,20 @@ impl Pipeline {
         }
         Ok(())
     }
+}
+
+/// Height above which untouched discs can be frozen: the highest disturbed disc (or the target's
+/// contact plane), plus D and two skins, so that nothing disturbed can reach a frozen disc before
+/// the frontier test in the drift triggers a rebuild.
+fn frontier_height(w: &World) -> f64 {
+    let p = &w.particles;
+    let mut top = w.target.y + w.disc.radius();
+    for i in 0..p.n_local {
+        if !p.untouched[i] && p.y[i] > top {
+            top = p.y[i];
+        }
+    }
+    top + w.disc.diameter + 2.0 * w.neighbors.skin
 }
 
 /// A disc whose centre has crossed a plane it should be held back by.

@@ -91,6 +91,15 @@ pub struct World {
     pub max_overlap_fraction: f64,
     /// Discs touching the target in the current step.
     pub target_contacts: u32,
+    /// Velocity of the column's undisturbed sand (the first disc's initial velocity) [m/s].
+    pub free_velocity: Vec2,
+    /// Displacement of the free flight since the last rebuild [m].
+    pub free_shift: Vec2,
+    /// Untouched discs above this height were frozen at the last rebuild [m] (+∞: none).
+    pub frozen_above: f64,
+    /// Use the free-flight shortcut (freeze undisturbed discs; default on). Off gives the plain
+    /// path, for comparison.
+    pub free_flight: bool,
     /// Touching disc pairs in the current step.
     pub pair_contacts: u64,
 }
@@ -177,6 +186,10 @@ impl World {
             step: 0,
             max_overlap_fraction: spec.max_overlap_fraction,
             target_contacts: 0,
+            free_velocity: spec.velocities.first().copied().unwrap_or_default(),
+            free_shift: Vec2::ZERO,
+            frozen_above: f64::INFINITY,
+            free_flight: true,
             pair_contacts: 0,
             particles: Particles::default(),
         };

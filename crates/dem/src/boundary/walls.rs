@@ -161,6 +161,7 @@ fn plane(
         p.wall_xi[i][slot] = 0.0;
         return None;
     }
+    p.untouched[i] = false;
     let w = Vec2::new(p.vx[i], p.vy[i]) - u;
     let spin = radius * p.omega[i];
     let (f, ft) = m.force(overlap, n, w, spin, dt, &mut p.wall_xi[i][slot]);

@@ -1,0 +1,74 @@
+//! The free-flight shortcut (undisturbed discs frozen out of the neighbour search) gives the
+//! plain path's trajectory to round-off.
+
+mod common;
+use common::*;
+use dem::*;
+
+fn column(n: usize, w: f64, h: f64, seed: u64) -> Vec<Vec2> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let mut pos: Vec<Vec2> = Vec::new();
+    while pos.len() < n {
+        let p = Vec2::new(
+            rng.random_range(0.5 * D..w - 0.5 * D),
+            rng.random_range(0.5 * D..h),
+        );
+        if pos.iter().all(|q| (*q - p).norm2() > 1.0001 * D * D) {
+            pos.push(p);
+        }
+    }
+    let ymin = pos.iter().fold(f64::MAX, |a, p| a.min(p.y));
+    pos.into_iter()
+        .map(|p| p - Vec2::new(0.0, ymin - 0.5 * D))
+        .collect()
+}
+
+fn run(free_flight: bool, lateral: Lateral) -> (World, usize, Vec<f64>) {
+    let pos = column(900, 20.0 * D, 120.0 * D, 5);
+    let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
+    let mut w = World::new(spec(pos, vel, 0.8, 0.7, lateral)).unwrap();
+    w.free_flight = free_flight;
+    let mut pipe = Pipeline::new();
+    let mut most_frozen = 0;
+    let mut impulse = vec![];
+    for k in 0..4000 {
+        pipe.step(&mut w).unwrap();
+        most_frozen = most_frozen.max(w.neighbors.frozen);
+        if k % 100 == 0 {
+            impulse.push(w.impulses.target);
+        }
+    }
+    (w, most_frozen, impulse)
+}
+
+#[test]
+fn frozen_discs_change_nothing_but_rounding() {
+    for lateral in [
+        Lateral::Walls { width: 20.0 * D },
+        Lateral::Periodic { width: 20.0 * D },
+    ] {
+        let (a, frozen_a, ia) = run(true, lateral);
+        let (b, frozen_b, ib) = run(false, lateral);
+        assert!(
+            frozen_a > 500,
+            "the shortcut must engage: {frozen_a} frozen"
+        );
+        assert_eq!(frozen_b, 0);
+        let scale = ib.last().unwrap().abs();
+        assert!(scale > 0.0);
+        // Rebuilds fall at other steps, so the cell order and the summation order differ: the
+        // runs part at round-off (~1e-13 of I_t by step 800), and the dense collisions amplify it
+        // chaotically, exactly as they amplify the difference between two plain runs that differ
+        // only in the skin (1e-12 at step 700, 1e-3 by step 1500, up to 3e-2 by step 4000). A
+        // missed contact would show as a jump of order one at once.
+        for (k, (x, y)) in ia.iter().zip(&ib).enumerate() {
+            let tol = if k <= 8 { 1e-11 } else { 5e-2 };
+            assert!(
+                (x - y).abs() <= tol * scale,
+                "sample {k}: target impulse {x} vs {y}"
+            );
+        }
+        assert_eq!(a.len(), b.len());
+    }
+}
