@@ -439,6 +439,10 @@ impl CaseFile {
                     });
                 }
                 let mt = match (f.target.mass_ratio, f.target.areal_mass) {
+                    // A resolved case.toml records both; accept them when they agree.
+                    (Some(r), Some(a)) if (r * ms - a).abs() <= 1e-9 * a.abs() => {
+                        positive("target.areal_mass", a)?
+                    }
                     (Some(_), Some(_)) => {
                         return Err(CaseError::Conflict {
                             keys: "target.mass_ratio and target.areal_mass",
