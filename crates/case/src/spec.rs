@@ -414,6 +414,22 @@ impl CaseFile {
                 TargetKindFile::Free => Height::Finite(135.0 / (rel * rho_s)),
             },
         };
+        // case.toml records H in D: a height from an areal mass must also be finite and >= 1 D.
+        if let Height::Finite(h) = height {
+            if !(h.is_finite() && h >= d) {
+                return Err(bad(
+                    c.areal_mass
+                        .map_or("column.height", |_| "column.areal_mass"),
+                    c.areal_mass.unwrap_or(h / d),
+                    &format!(
+                        "gives H = {} D: the column must be finite and at least 1 D high \
+                         (M_s >= {} kg/m²)",
+                        h / d,
+                        rel * rho_s * d
+                    ),
+                ));
+            }
+        }
         let ms = match height {
             Height::Finite(h) => Some(rel * rho_s * h),
             Height::SemiInfinite => None,
