@@ -79,4 +79,7 @@ pub enum DemError {
     /// The set-up is inconsistent (sizes, counts).
     #[error("invalid set-up: {0}")]
     Setup(String),
+    /// A checkpoint could not be decoded.
+    #[error("{0}")]
+    Checkpoint(String),
 }

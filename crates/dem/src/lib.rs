@@ -7,6 +7,8 @@
 //! Units are SI throughout. The column moves in −x2 towards the target at x2 = x_t.
 
 pub mod boundary;
+pub mod checkpoint;
+pub mod codec;
 pub mod contact;
 pub mod error;
 pub mod integrate;

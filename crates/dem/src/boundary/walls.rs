@@ -136,6 +136,19 @@ impl Walls {
         out
     }
 
+    /// The candidate lists (target, left wall, right wall), for checkpoints.
+    pub fn candidates(&self) -> [&[u32]; 3] {
+        [&self.near_target, &self.near_left, &self.near_right]
+    }
+
+    /// Restore the candidate lists from a checkpoint.
+    pub fn set_candidates(&mut self, c: [Vec<u32>; 3]) {
+        let [t, l, r] = c;
+        self.near_target = t;
+        self.near_left = l;
+        self.near_right = r;
+    }
+
     /// Number of discs currently listed near the target.
     pub fn near_target_count(&self) -> usize {
         self.near_target.len()
