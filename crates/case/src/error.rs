@@ -323,4 +323,8 @@ pub enum CaseError {
     /// The engine refused the set-up or stopped the run.
     #[error(transparent)]
     Engine(#[from] dem::DemError),
+
+    /// The foam model refused the set-up (e.g. too much work for `foam.elements`).
+    #[error("foam model: {0} (see the [foam] table: elements, modulus_scale, shock_width_D)")]
+    Foam(#[from] foam::FoamError),
 }

@@ -3,6 +3,7 @@
 //! unconstrained column) built on the `dem` engine, and the observables of spec §5.
 
 pub mod error;
+pub mod foam_model;
 pub mod initial;
 pub mod packing;
 pub mod profile;
@@ -18,5 +19,5 @@ pub use initial::{
 pub use packing::{
     generate_column, generate_column_with_stats, Lateral, PackingSpec, PackingStats, Relaxation,
 };
-pub use run::{Run, Summary};
+pub use run::{summarise, ParticleSnapshot, Run, RunInfo, SteadyDetector, Summary};
 pub use spec::{Case, CaseFile};

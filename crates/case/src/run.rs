@@ -1,17 +1,127 @@
-//! The run driver: steps the engine, records the time series and the profiles, decides when the
-//! run ends, and summarises it.
+//! The run driver: steps the engine, records the time series, the profiles and the particle
+//! snapshots, decides when the run ends, and summarises it.
 //!
-//! `run.end = "steady"` stops a run once the target has had no contact for a quiet period
-//! (the longer of 0.05 H/v0 and 50 D/v0) and the sand's x2 momentum changed by less than
-//! 1e-4·I_0 over that period; at the latest at the end time.
+//! `run.end = "steady"` stops a run once the target impulse I_t and the sand's x2 momentum have
+//! both changed by less than 1e-4·I_0 over a quiet period (the longer of 0.05 H/v0 and
+//! 50 D/v0), whether or not sand still touches the target (sand riding on a free target,
+//! M̄ = 1, is steady too); at the latest at the end time. See [`SteadyDetector`].
 
 use crate::error::CaseError;
 use crate::profile::{shock_width, strip_profile, Profile};
 use crate::series::{mean_p_bar, steady_momentum, Row};
 use crate::setup::build_world;
-use crate::spec::{Case, Height, TargetSpec};
+use crate::spec::{Case, Height, ModelKind, TargetSpec};
 use dem::{Pipeline, World};
 use serde::Serialize;
+
+/// The `run.end = "steady"` test on a stream of output rows (DEM and foam models alike).
+#[derive(Clone, Debug)]
+pub struct SteadyDetector {
+    quiet: f64,
+    tol: Option<f64>,
+    anchor: Option<(f64, f64, f64)>,
+}
+
+impl SteadyDetector {
+    /// Relative tolerance on I_t and the sand momentum, in units of I_0.
+    pub const TOLERANCE: f64 = 1e-4;
+
+    /// The quiet period of a case: the longer of 0.05 H/v0 and 50 D/v0 [s] (H the simulated
+    /// height).
+    pub fn quiet_period(case: &Case) -> f64 {
+        (0.05 * case.simulated_height() / case.v0).max(50.0 * case.t_bar_unit())
+    }
+
+    /// A detector with tolerance 1e-4·`i0`; with `None` (semi-infinite column) the tolerance
+    /// is taken from the sand momentum of the first row.
+    pub fn new(case: &Case, i0: Option<f64>) -> Self {
+        SteadyDetector {
+            quiet: Self::quiet_period(case),
+            tol: i0.map(|i| Self::TOLERANCE * i.abs()),
+            anchor: None,
+        }
+    }
+
+    /// Feed the next row; true once I_t and the sand momentum have both stayed within the
+    /// tolerance of their values at the start of a quiet period for the whole period. Rows
+    /// before the target has received any impulse never count.
+    pub fn update(&mut self, row: &Row) -> bool {
+        let tol = *self
+            .tol
+            .get_or_insert(Self::TOLERANCE * row.sand_momentum.abs().max(1e-300));
+        if row.it == 0.0 {
+            self.anchor = None;
+            return false;
+        }
+        let Some((t0, it0, m0)) = self.anchor else {
+            self.anchor = Some((row.t, row.it, row.sand_momentum));
+            return false;
+        };
+        if (row.it - it0).abs() > tol || (row.sand_momentum - m0).abs() > tol {
+            self.anchor = Some((row.t, row.it, row.sand_momentum));
+            return false;
+        }
+        row.t - t0 >= self.quiet * (1.0 - 1e-12)
+    }
+}
+
+/// The particles at one time, copied out of the engine in id order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParticleSnapshot {
+    /// Time since first impact t [s].
+    pub t: f64,
+    /// t̄ = t v0/D.
+    pub t_bar: f64,
+    /// Engine step.
+    pub step: u64,
+    /// Stable disc ids (ascending).
+    pub id: Vec<u64>,
+    /// x1 [m].
+    pub x: Vec<f64>,
+    /// x2 [m].
+    pub y: Vec<f64>,
+    /// v1 [m/s].
+    pub vx: Vec<f64>,
+    /// v2 [m/s].
+    pub vy: Vec<f64>,
+    /// Spin about x3 [rad/s].
+    pub omega: Vec<f64>,
+    /// Target surface x2 = x_t [m].
+    pub target_y: f64,
+}
+
+impl ParticleSnapshot {
+    /// Copy the owned discs of `w` in id order.
+    pub fn of_world(w: &World, v0: f64) -> Self {
+        let p = &w.particles;
+        let n = p.n_local;
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&i| p.id[i]);
+        let pick = |a: &[f64]| order.iter().map(|&i| a[i]).collect::<Vec<f64>>();
+        ParticleSnapshot {
+            t: w.time,
+            t_bar: w.time * v0 / w.disc.diameter,
+            step: w.step,
+            id: order.iter().map(|&i| p.id[i] as u64).collect(),
+            x: pick(&p.x),
+            y: pick(&p.y),
+            vx: pick(&p.vx),
+            vy: pick(&p.vy),
+            omega: pick(&p.omega),
+            target_y: w.target.y,
+        }
+    }
+
+    /// Number of discs.
+    pub fn len(&self) -> usize {
+        self.id.len()
+    }
+
+    /// True without discs.
+    pub fn is_empty(&self) -> bool {
+        self.id.is_empty()
+    }
+}
 
 /// A run in progress.
 pub struct Run {
@@ -24,14 +134,17 @@ pub struct Run {
     pub rows: Vec<Row>,
     /// Recorded profiles.
     pub profiles: Vec<Profile>,
+    /// Snapshots taken and not yet taken away by the caller (`std::mem::take` them after each
+    /// [`Run::advance`] to keep memory bounded).
+    pub snapshots: Vec<ParticleSnapshot>,
     steps_per_output: u64,
     total_steps: u64,
     next_profile: usize,
+    next_snapshot: usize,
     last_impulse: f64,
     area: f64,
     i0: Option<f64>,
-    quiet_since: Option<(f64, f64)>,
-    touched: bool,
+    steady: SteadyDetector,
     done: bool,
 }
 
@@ -57,24 +170,27 @@ impl Run {
             Height::Finite(_) => Some(world.mass * world.len() as f64 * case.v0 / area),
             Height::SemiInfinite => None,
         };
+        let steady = SteadyDetector::new(&case, i0);
         let mut run = Run {
             case,
             world,
             pipe,
             rows: vec![],
             profiles: vec![],
+            snapshots: vec![],
             steps_per_output,
             total_steps,
             next_profile: 0,
+            next_snapshot: 0,
             last_impulse: 0.0,
             area,
             i0,
-            quiet_since: None,
-            touched: false,
+            steady,
             done: false,
         };
         run.record_row(0.0);
         run.take_due_profiles();
+        run.take_due_snapshots();
         Ok(run)
     }
 
@@ -110,18 +226,17 @@ impl Run {
             self.pipe.step(&mut self.world)?;
             k += 1;
             let s = self.world.step;
-            if self.world.target_contacts > 0 {
-                self.touched = true;
-            }
             if s.is_multiple_of(self.steps_per_output) || s == self.total_steps {
                 let interval = (s - self.rows.last().map_or(0, |_| self.last_row_step())) as f64
                     * self.world.dt;
                 self.record_row(interval);
-                if self.case.end_steady && self.steady_reached() {
+                let last = self.rows[self.rows.len() - 1];
+                if self.steady.update(&last) && self.case.end_steady {
                     self.done = true;
                 }
             }
             self.take_due_profiles();
+            self.take_due_snapshots();
             if s >= self.total_steps {
                 self.done = true;
             }
@@ -179,103 +294,143 @@ impl Run {
         }
     }
 
-    fn steady_reached(&mut self) -> bool {
-        let Some(last) = self.rows.last().copied() else {
-            return false;
-        };
-        if !self.touched {
-            return false;
+    fn take_due_snapshots(&mut self) {
+        let half = 0.5 * self.world.dt;
+        while self.next_snapshot < self.case.snapshot_times.len()
+            && self.world.time + half >= self.case.snapshot_times[self.next_snapshot]
+        {
+            // Several requested times inside one step give one snapshot.
+            if self
+                .snapshots
+                .last()
+                .is_none_or(|s| s.step != self.world.step)
+            {
+                self.snapshots
+                    .push(ParticleSnapshot::of_world(&self.world, self.case.v0));
+            }
+            self.next_snapshot += 1;
         }
-        if last.target_contacts > 0 {
-            self.quiet_since = None;
-            return false;
-        }
-        let c = &self.case;
-        let h = c.simulated_height();
-        let quiet = (0.05 * h / c.v0).max(50.0 * c.t_bar_unit());
-        let (t0, m0) = *self.quiet_since.get_or_insert((last.t, last.sand_momentum));
-        let i0 = self.i0.unwrap_or(last.sand_momentum.abs().max(1e-300));
-        if (last.sand_momentum - m0).abs() > 1e-4 * i0 {
-            self.quiet_since = Some((last.t, last.sand_momentum));
-            return false;
-        }
-        last.t - t0 >= quiet
     }
 
     /// Summarise the finished (or stopped) run. `wall_seconds` is measured by the caller.
     pub fn summary(&self, wall_seconds: f64) -> Summary {
-        let c = &self.case;
         let w = &self.world;
-        let d = c.diameter;
-        let interval_t_bar = self.steps_per_output as f64 * w.dt / c.t_bar_unit();
-        let p_bar_ss = mean_p_bar(&self.rows, interval_t_bar, c.file.run.steady_window_t_bar);
-        let (mut it_ss, mut t_ss, mut t_hat_ss, mut ir_ss, mut ib_ss) =
-            (None, None, None, None, None);
-        if let (Some(i0), Height::Finite(h)) = (self.i0, c.height) {
-            if let Some((iss, tss)) = steady_momentum(&self.rows, 0.01) {
-                let ir = self.rows.last().map_or(0.0, |r| r.i_r) / i0;
-                it_ss = Some(iss / i0);
-                t_ss = Some(tss);
-                t_hat_ss = Some(tss * c.v0 / h);
-                ir_ss = Some(ir);
-                ib_ss = Some(iss / i0 + ir - 1.0);
-            }
-        }
-        let [a, b] = c.file.run.steady_window_t_bar;
-        let widths: Vec<f64> = self
-            .profiles
-            .iter()
-            .filter(|p| p.t_bar >= a && p.t_bar <= b)
-            .filter_map(|p| shock_width(&p.strips))
-            .collect();
-        let shock = (!widths.is_empty()).then(|| widths.iter().sum::<f64>() / widths.len() as f64);
-        let ms = c.areal_mass();
-        let mt = match c.target {
-            TargetSpec::Fixed => None,
-            TargetSpec::Free { areal_mass } => Some(areal_mass),
-        };
-        let n = w.len();
-        let steps = w.step;
-        let eps_d = c.eps_d();
-        let v_bar = c.v0 / c.file.velocity_scale();
-        Summary {
-            model: "dem".into(),
-            n_particles: n,
-            steps,
+        let info = RunInfo {
+            model: ModelKind::Dem,
+            n_particles: w.len(),
+            steps: w.step,
             dt: w.dt,
-            end_t_bar: w.time / c.t_bar_unit(),
             wall_seconds,
-            particle_steps_per_second: if wall_seconds > 0.0 {
+            neighbor_rebuilds: Some(w.neighbors.builds),
+            i0: self.i0,
+            interval_t_bar: self.steps_per_output as f64 * w.dt / self.case.t_bar_unit(),
+        };
+        summarise(&self.case, &self.rows, &self.profiles, &info)
+    }
+}
+
+/// What a model reports about a run besides its rows and profiles (see [`summarise`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunInfo {
+    /// The model.
+    pub model: ModelKind,
+    /// Discs (DEM), elements (foam FE) or 0 (foam closed forms).
+    pub n_particles: usize,
+    /// Time steps taken (0 for a closed form).
+    pub steps: u64,
+    /// Time step [s] (the largest one for an adaptive ODE, the output interval for a closed form).
+    pub dt: f64,
+    /// Wall-clock seconds.
+    pub wall_seconds: f64,
+    /// Neighbour-list rebuilds (DEM only).
+    pub neighbor_rebuilds: Option<u64>,
+    /// I_0 [N·s/m²] (finite columns).
+    pub i0: Option<f64>,
+    /// The nominal output interval in t̄ (selects the rows inside the steady window).
+    pub interval_t_bar: f64,
+}
+
+/// Eq. (15)'s p̄_ss for a case: E from Eq. (16) times `foam.modulus_scale`, ε_D with
+/// `foam.rho_max` (with the defaults: `foam::closed::normalised_steady_pressure`).
+pub fn eq15_p_bar(c: &Case) -> Option<f64> {
+    let rho_m = c.rel_density * c.density;
+    let e = foam::closed::foam_modulus(c.kn, c.thickness).ok()? * c.file.foam.modulus_scale;
+    let p = foam::closed::steady_pressure(rho_m, c.v0, e, c.eps_d()).ok()?;
+    Some(p / (rho_m * c.v0 * c.v0))
+}
+
+/// The analysis of a run's rows and profiles into `summary.json`, shared by every model: p̄_ss
+/// over the steady window, the finite-column steady state (Ī_t^ss, t_ss, Ī_R^ss, Ī_b^ss) and
+/// the shock width.
+pub fn summarise(c: &Case, rows: &[Row], profiles: &[Profile], info: &RunInfo) -> Summary {
+    let d = c.diameter;
+    let p_bar_ss = mean_p_bar(rows, info.interval_t_bar, c.file.run.steady_window_t_bar);
+    let (mut it_ss, mut t_ss, mut t_hat_ss, mut ir_ss, mut ib_ss) = (None, None, None, None, None);
+    if let (Some(i0), Height::Finite(h)) = (info.i0, c.height) {
+        if let Some((iss, tss)) = steady_momentum(rows, 0.01) {
+            let ir = rows.last().map_or(0.0, |r| r.i_r) / i0;
+            it_ss = Some(iss / i0);
+            t_ss = Some(tss);
+            t_hat_ss = Some(tss * c.v0 / h);
+            ir_ss = Some(ir);
+            ib_ss = Some(iss / i0 + ir - 1.0);
+        }
+    }
+    let [a, b] = c.file.run.steady_window_t_bar;
+    let widths: Vec<f64> = profiles
+        .iter()
+        .filter(|p| p.t_bar >= a && p.t_bar <= b)
+        .filter_map(|p| shock_width(&p.strips))
+        .collect();
+    let shock = (!widths.is_empty()).then(|| widths.iter().sum::<f64>() / widths.len() as f64);
+    let ms = c.areal_mass();
+    let mt = match c.target {
+        TargetSpec::Fixed => None,
+        TargetSpec::Free { areal_mass } => Some(areal_mass),
+    };
+    let last = rows.last();
+    let n = info.n_particles;
+    let steps = info.steps;
+    let wall_seconds = info.wall_seconds;
+    Summary {
+        model: info.model.name().into(),
+        n_particles: n,
+        steps,
+        dt: info.dt,
+        end_t_bar: last.map_or(0.0, |r| r.t_bar),
+        wall_seconds,
+        particle_steps_per_second: (info.model == ModelKind::Dem).then(|| {
+            if wall_seconds > 0.0 {
                 n as f64 * steps as f64 / wall_seconds
             } else {
                 0.0
-            },
-            neighbor_rebuilds: w.neighbors.builds,
-            p_bar_ss,
-            p_bar_ss_eq15: foam::closed::normalised_steady_pressure(c.rel_density, v_bar, 0.9).ok(),
-            eps_d,
-            v_bar0: v_bar,
-            It_ss_over_I0: it_ss,
-            t_ss,
-            t_hat_ss,
-            IR_ss_over_I0: ir_ss,
-            Ib_ss_over_I0: ib_ss,
-            shock_width_over_D: shock,
-            target_final_velocity_over_v0: -w.target.v / c.v0,
-            mass_ratio: match (mt, ms) {
-                (Some(mt), Some(ms)) => Some(mt / ms),
-                _ => None,
-            },
-            Ms: ms,
-            Mt: mt,
-            I0: self.i0,
-            H_over_D: match c.height {
-                Height::Finite(h) => Some(h / d),
-                Height::SemiInfinite => None,
-            },
-            simulated_height_over_D: c.simulated_height() / d,
-            W_over_D: c.width / d,
-        }
+            }
+        }),
+        neighbor_rebuilds: info.neighbor_rebuilds,
+        p_bar_ss,
+        p_bar_ss_eq15: eq15_p_bar(c),
+        eps_d: c.eps_d(),
+        v_bar0: c.v0 / c.file.velocity_scale(),
+        It_ss_over_I0: it_ss,
+        t_ss,
+        t_hat_ss,
+        IR_ss_over_I0: ir_ss,
+        Ib_ss_over_I0: ib_ss,
+        shock_width_over_D: shock,
+        target_final_velocity_over_v0: last.map_or(0.0, |r| r.target_velocity) / c.v0,
+        mass_ratio: match (mt, ms) {
+            (Some(mt), Some(ms)) => Some(mt / ms),
+            _ => None,
+        },
+        Ms: ms,
+        Mt: mt,
+        I0: info.i0,
+        H_over_D: match c.height {
+            Height::Finite(h) => Some(h / d),
+            Height::SemiInfinite => None,
+        },
+        simulated_height_over_D: c.simulated_height() / d,
+        W_over_D: c.width / d,
     }
 }
 
@@ -285,7 +440,7 @@ impl Run {
 pub struct Summary {
     /// "dem", "foam-fe" or "foam-analytic".
     pub model: String,
-    /// Number of discs.
+    /// Number of discs (DEM), of elements (foam FE), 0 (foam closed forms).
     pub n_particles: usize,
     /// Steps taken.
     pub steps: u64,
@@ -295,13 +450,14 @@ pub struct Summary {
     pub end_t_bar: f64,
     /// Wall-clock seconds of the time stepping.
     pub wall_seconds: f64,
-    /// Discs × steps / wall seconds.
-    pub particle_steps_per_second: f64,
-    /// Neighbour-list rebuilds.
-    pub neighbor_rebuilds: u64,
+    /// Discs × steps / wall seconds (DEM only).
+    pub particle_steps_per_second: Option<f64>,
+    /// Neighbour-list rebuilds (DEM only).
+    pub neighbor_rebuilds: Option<u64>,
     /// p̄_ss: mean p̄ over the steady window.
     pub p_bar_ss: Option<f64>,
-    /// The foam prediction of p̄_ss (Eq. 15 with Eq. 16, ρ̄_max = 0.9).
+    /// The foam prediction of p̄_ss (Eq. 15 with Eq. 16 × `foam.modulus_scale`, ε_D with
+    /// `foam.rho_max`).
     pub p_bar_ss_eq15: Option<f64>,
     /// ε_D (Eq. 12).
     pub eps_d: f64,
@@ -317,7 +473,7 @@ pub struct Summary {
     pub IR_ss_over_I0: Option<f64>,
     /// Ī_b^ss = Ī_t^ss + Ī_R^ss − 1: bounced-back sand.
     pub Ib_ss_over_I0: Option<f64>,
-    /// Steady shock width w/D (mean over the profiles in the steady window).
+    /// Steady shock width w/D (mean over the profiles in the steady window; DEM only).
     pub shock_width_over_D: Option<f64>,
     /// Final target velocity along the sand's motion over v0.
     pub target_final_velocity_over_v0: f64,

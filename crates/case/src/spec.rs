@@ -200,6 +200,8 @@ pub struct RunFile {
     pub profile_times_t_bar: Vec<f64>,
     /// Neighbour skin in D.
     pub skin: f64,
+    /// Times t̄ of particle snapshots (PNG, `.vtu`, LAMMPS dump); empty: none.
+    pub snapshot_times_t_bar: Vec<f64>,
 }
 
 impl Default for RunFile {
@@ -213,6 +215,72 @@ impl Default for RunFile {
             steady_window_t_bar: [2000.0, 4000.0],
             profile_times_t_bar: vec![],
             skin: 0.5,
+            snapshot_times_t_bar: vec![],
+        }
+    }
+}
+
+/// Which model a case runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ModelKind {
+    /// The discrete element model (the `dem` engine).
+    #[default]
+    #[serde(rename = "dem")]
+    Dem,
+    /// The 1D finite element foam model of Appendix A.
+    #[serde(rename = "foam-fe")]
+    FoamFe,
+    /// The foam closed forms: Eq. (15) for a fixed target, the plastic-collision ODE
+    /// (Eqs. 21a–c) for a free one.
+    #[serde(rename = "foam-analytic")]
+    FoamAnalytic,
+}
+
+impl ModelKind {
+    /// The name used in case files and `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Dem => "dem",
+            ModelKind::FoamFe => "foam-fe",
+            ModelKind::FoamAnalytic => "foam-analytic",
+        }
+    }
+
+    /// Every model, in the order `sandslug compare` runs them.
+    pub const ALL: [ModelKind; 3] = [ModelKind::Dem, ModelKind::FoamFe, ModelKind::FoamAnalytic];
+}
+
+/// `[model]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelFile {
+    /// "dem", "foam-fe" or "foam-analytic".
+    pub kind: ModelKind,
+}
+
+/// `[foam]`: the foam analogue (paper §3.5, Appendix A); used by the foam models and by the
+/// foam curves drawn beside DEM results.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FoamFile {
+    /// ρ̄_max of Eq. (12): ε_D = 1 − ρ̄/ρ̄_max.
+    pub rho_max: f64,
+    /// Shock width w/D that sets the FE viscosity (Eq. A6).
+    #[serde(rename = "shock_width_D")]
+    pub shock_width_d: f64,
+    /// Number of finite elements of the foam column.
+    pub elements: usize,
+    /// Factor on the modulus E of Eq. (16) (large values approach a rigid-locking foam).
+    pub modulus_scale: f64,
+}
+
+impl Default for FoamFile {
+    fn default() -> Self {
+        FoamFile {
+            rho_max: 0.9,
+            shock_width_d: 10.0,
+            elements: 2000,
+            modulus_scale: 1.0,
         }
     }
 }
@@ -231,6 +299,10 @@ pub struct CaseFile {
     pub target: TargetFile,
     /// `[run]`.
     pub run: RunFile,
+    /// `[model]`.
+    pub model: ModelFile,
+    /// `[foam]`.
+    pub foam: FoamFile,
 }
 
 /// Height of a validated column.
@@ -289,6 +361,10 @@ pub struct Case {
     pub output_interval: f64,
     /// Profile times [s].
     pub profile_times: Vec<f64>,
+    /// Snapshot times [s], ascending.
+    pub snapshot_times: Vec<f64>,
+    /// The model to run.
+    pub model: ModelKind,
 }
 
 fn bad(name: &'static str, value: f64, allowed: &str) -> CaseError {
@@ -527,6 +603,36 @@ impl CaseFile {
         if profile_times.is_empty() {
             profile_times = (1..=10).map(|k| end_time * k as f64 / 10.0).collect();
         }
+        let mut snapshot_times = vec![];
+        for &ts in &r.snapshot_times_t_bar {
+            if !(ts.is_finite() && ts >= 0.0 && ts <= end_t_bar * (1.0 + 1e-12)) {
+                return Err(bad(
+                    "run.snapshot_times_t_bar",
+                    ts,
+                    &format!("each time must lie in [0, {end_t_bar}] (the run's end in t̄)"),
+                ));
+            }
+            snapshot_times.push(ts * t_unit);
+        }
+        snapshot_times.sort_by(f64::total_cmp);
+        snapshot_times.dedup();
+        let fm = &f.foam;
+        if !(fm.rho_max.is_finite() && fm.rho_max > rel && fm.rho_max <= 1.0) {
+            return Err(bad(
+                "foam.rho_max",
+                fm.rho_max,
+                &format!("must be in (column.relative_density = {rel}, 1] (Eq. 12; default 0.9)"),
+            ));
+        }
+        positive("foam.shock_width_D", fm.shock_width_d)?;
+        if !(2..=foam::fe::MAX_ELEMENTS).contains(&fm.elements) {
+            return Err(bad(
+                "foam.elements",
+                fm.elements as f64,
+                &format!("must be an integer in [2, {}]", foam::fe::MAX_ELEMENTS),
+            ));
+        }
+        positive("foam.modulus_scale", fm.modulus_scale)?;
         // Record the resolved values.
         f.column.velocity = Some(v0);
         f.column.normalised_velocity = Some(v0 / vs);
@@ -544,6 +650,7 @@ impl CaseFile {
             f.run.end_t_hat = Some(end_time * v0 / h);
         }
         f.run.profile_times_t_bar = profile_times.iter().map(|t| t / t_unit).collect();
+        f.run.snapshot_times_t_bar = snapshot_times.iter().map(|t| t / t_unit).collect();
         let sides = f.column.sides;
         Ok(Case {
             diameter: d,
@@ -561,15 +668,17 @@ impl CaseFile {
             end_steady: f.run.end == EndFile::Steady,
             output_interval,
             profile_times,
+            snapshot_times,
+            model: f.model.kind,
             file: f,
         })
     }
 }
 
 impl Case {
-    /// Densification strain ε_D = 1 − ρ̄/0.9 (Eq. 12).
+    /// Densification strain ε_D = 1 − ρ̄/ρ̄_max (Eq. 12), ρ̄_max = `foam.rho_max` (0.9).
     pub fn eps_d(&self) -> f64 {
-        1.0 - self.rel_density / 0.9
+        1.0 - self.rel_density / self.file.foam.rho_max
     }
 
     /// Height of the column that is simulated [m]: H, or for a semi-infinite column the length
@@ -578,8 +687,11 @@ impl Case {
     pub fn simulated_height(&self) -> f64 {
         match self.height {
             Height::Finite(h) => h,
+            // ε_D with the paper's ρ̄_max = 0.9: the discrete column's front speed does not
+            // depend on the foam setting.
             Height::SemiInfinite => {
-                1.25 * self.v0 * self.end_time / self.eps_d() + 20.0 * self.diameter
+                1.25 * self.v0 * self.end_time / (1.0 - self.rel_density / 0.9)
+                    + 20.0 * self.diameter
             }
         }
     }
