@@ -1,14 +1,20 @@
 //! The subcommands.
 
 use crate::config::{initial_positions, load_case, InputError, Loaded};
+use crate::figures::{self, Curve};
 use crate::output::{profiles_csv, timeseries_csv, write_atomic};
+use crate::report;
+use crate::snapshots::SnapshotFiles;
 use anyhow::{Context, Result};
-use case::spec::{CaseFile, Height, HeightFile, Sides, TargetSpec};
+use case::foam_model;
+use case::profile::Profile;
+use case::series::Row;
+use case::spec::{CaseFile, Height, HeightFile, ModelKind, Sides, TargetSpec};
 use case::{Case, Run};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-fn set_threads(threads: Option<usize>) -> Result<()> {
+pub fn set_threads(threads: Option<usize>) -> Result<()> {
     if let Some(n) = threads {
         if n == 0 {
             return Err(InputError::Set {
@@ -25,15 +31,48 @@ fn set_threads(threads: Option<usize>) -> Result<()> {
     Ok(())
 }
 
+/// Options of a run beyond its case.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Draw the foam FE curve beside a DEM run's results when it is cheap (at most
+    /// [`OVERLAY_MAX_WORK`] element-steps).
+    pub foam_overlay: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions { foam_overlay: true }
+    }
+}
+
+/// Largest FE run (element-steps) drawn beside a DEM run: about a second.
+pub const OVERLAY_MAX_WORK: f64 = 3e8;
+
+/// Elements of the FE curve drawn beside a DEM run.
+const OVERLAY_ELEMENTS: usize = 1000;
+
+/// What a finished run leaves besides its files.
+pub struct RunOutput {
+    /// `summary.json`.
+    pub summary: case::Summary,
+    /// The time series.
+    pub rows: Vec<Row>,
+}
+
 /// `sandslug run`.
 pub fn run(
     path: &Path,
     out: Option<PathBuf>,
     sets: &[String],
     threads: Option<usize>,
+    frames: Option<usize>,
+    no_foam: bool,
 ) -> Result<()> {
     set_threads(threads)?;
-    let loaded = load_case(path, sets)?;
+    let mut loaded = load_case(path, sets)?;
+    if let Some(n) = frames {
+        add_frames(&mut loaded, n)?;
+    }
     let out = out.unwrap_or_else(|| {
         PathBuf::from("out").join(
             path.file_stem()
@@ -41,11 +80,75 @@ pub fn run(
                 .unwrap_or("run".into()),
         )
     });
-    execute(&loaded, &out).map(|_| ())
+    let opts = RunOptions {
+        foam_overlay: !no_foam,
+    };
+    execute_with(&loaded, &out, &opts).map(|_| ())
+}
+
+/// `--frames N`: N snapshot times evenly spaced over [0, end] (the end alone for N = 1),
+/// added to `run.snapshot_times_t_bar` and recorded in the resolved case.
+pub fn add_frames(loaded: &mut Loaded, n: usize) -> Result<(), InputError> {
+    if n == 0 {
+        return Err(InputError::Set {
+            arg: "--frames 0".into(),
+            message: "give at least 1 frame".into(),
+        });
+    }
+    if n > 10_000 {
+        return Err(InputError::Set {
+            arg: format!("--frames {n}"),
+            message: "at most 10000 frames".into(),
+        });
+    }
+    let c = &loaded.case;
+    let end = c.end_time / c.t_bar_unit();
+    let mut file = c.file.clone();
+    for k in 0..n {
+        let t = if n == 1 {
+            end
+        } else {
+            (end * k as f64 / (n - 1) as f64).min(end)
+        };
+        file.run.snapshot_times_t_bar.push(t);
+    }
+    loaded.case = file.validate()?;
+    Ok(())
 }
 
 /// Run a loaded case into `out`, returning its summary.
 pub fn execute(loaded: &Loaded, out: &Path) -> Result<case::Summary> {
+    execute_with(loaded, out, &RunOptions::default()).map(|o| o.summary)
+}
+
+/// Check everything a run of `loaded` needs before any output is written (user errors are
+/// [`InputError`]s): the time step, the initial state for DEM, the FE set-up for foam-fe.
+pub fn preflight(loaded: &Loaded) -> Result<()> {
+    let c = &loaded.case;
+    match c.model {
+        ModelKind::Dem => {
+            p_dt(c)?;
+            if c.file.column.initial.is_some() {
+                initial_positions(loaded)?;
+            }
+        }
+        ModelKind::FoamFe => {
+            foam_model::fe_check(c, None).map_err(InputError::Case)?;
+        }
+        ModelKind::FoamAnalytic => {}
+    }
+    Ok(())
+}
+
+/// Run a loaded case into `out` with options.
+pub fn execute_with(loaded: &Loaded, out: &Path, opts: &RunOptions) -> Result<RunOutput> {
+    match loaded.case.model {
+        ModelKind::Dem => execute_dem(loaded, out, opts),
+        m => execute_foam(loaded, out, m),
+    }
+}
+
+fn execute_dem(loaded: &Loaded, out: &Path, opts: &RunOptions) -> Result<RunOutput> {
     let positions = initial_positions(loaded)?;
     let case = loaded.case.clone();
     let mut run = Run::new(case, &positions).map_err(InputError::Case)?;
@@ -61,37 +164,176 @@ pub fn execute(loaded: &Loaded, out: &Path) -> Result<case::Summary> {
     );
     let start = Instant::now();
     let chunk = run.steps_per_output().clamp(1, 1000);
+    let mut snaps = SnapshotFiles::default();
+    let mut snap_seconds = 0.0;
+    for s in std::mem::take(&mut run.snapshots) {
+        let t0 = Instant::now();
+        snaps.write(out, &run.case, &s)?;
+        snap_seconds += t0.elapsed().as_secs_f64();
+    }
     loop {
         let done = run.advance(chunk).with_context(|| "the run stopped")?;
+        for s in std::mem::take(&mut run.snapshots) {
+            let t0 = Instant::now();
+            snaps.write(out, &run.case, &s)?;
+            snap_seconds += t0.elapsed().as_secs_f64();
+        }
         bar.set_position(run.world.step);
         bar.set_message(format!("{:.0}", run.world.time / run.case.t_bar_unit()));
         if done {
             break;
         }
     }
-    let wall = start.elapsed().as_secs_f64();
+    // Snapshot files are written during the run; their time is not the engine's.
+    let wall = (start.elapsed().as_secs_f64() - snap_seconds).max(0.0);
     bar.finish_and_clear();
     let summary = run.summary(wall);
-    let json = serde_json::to_string_pretty(&summary)? + "\n";
-    write_atomic(
-        &out.join("timeseries.csv"),
-        timeseries_csv(&run.rows).as_bytes(),
+    let c = &run.case;
+    // Foam curves beside the DEM results: the closed forms always, FE when cheap.
+    let mut foam_runs = vec![];
+    if opts.foam_overlay {
+        let elements = Some(c.file.foam.elements.min(OVERLAY_ELEMENTS));
+        match foam_model::fe_work(c, elements) {
+            Ok(w) if w <= OVERLAY_MAX_WORK => {
+                if let Ok(r) = foam_model::run_foam(c, ModelKind::FoamFe, elements) {
+                    foam_runs.push(r);
+                }
+            }
+            _ => println!(
+                "note: the foam FE curve is left out of the figures (more than {OVERLAY_MAX_WORK:.0e} element-steps); `sandslug compare` runs it"
+            ),
+        }
+    }
+    if let Ok(r) = foam_model::run_foam(c, ModelKind::FoamAnalytic, None) {
+        foam_runs.push(r);
+    }
+    let others: Vec<Curve> = foam_runs
+        .iter()
+        .map(|r| Curve {
+            model: r.model,
+            rows: &r.rows,
+        })
+        .collect();
+    let requested = c.snapshot_times.len();
+    if snaps.png.len() < requested {
+        println!(
+            "note: {} of {requested} snapshots taken: the run ended at t̄ = {:.1} (steady state)",
+            snaps.png.len(),
+            summary.end_t_bar
+        );
+    }
+    write_outputs(
+        out,
+        c,
+        &summary,
+        &run.rows,
+        &run.profiles,
+        &others,
+        Some(&snaps),
     )?;
-    write_atomic(
-        &out.join("profiles.csv"),
-        profiles_csv(&run.profiles).as_bytes(),
-    )?;
-    write_atomic(
-        &out.join("case.toml"),
-        toml::to_string(&run.case.file)?.as_bytes(),
-    )?;
+    Ok(RunOutput {
+        summary,
+        rows: run.rows,
+    })
+}
+
+fn execute_foam(loaded: &Loaded, out: &Path, model: ModelKind) -> Result<RunOutput> {
+    let c = &loaded.case;
+    preflight(loaded)?;
+    if !c.snapshot_times.is_empty() {
+        println!(
+            "note: run.snapshot_times_t_bar is ignored by {} (snapshots need discs)",
+            model.name()
+        );
+    }
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let fr = foam_model::run_foam(c, model, None)
+        .with_context(|| format!("the {} run stopped", model.name()))?;
+    let summary = fr.summary(c);
+    // The closed forms beside the FE results.
+    let analytic = if model == ModelKind::FoamFe {
+        foam_model::run_foam(c, ModelKind::FoamAnalytic, None).ok()
+    } else {
+        None
+    };
+    let others: Vec<Curve> = analytic
+        .iter()
+        .map(|r| Curve {
+            model: r.model,
+            rows: &r.rows,
+        })
+        .collect();
+    write_outputs(out, c, &summary, &fr.rows, &[], &others, None)?;
+    Ok(RunOutput {
+        summary,
+        rows: fr.rows,
+    })
+}
+
+/// Write every file of a finished run and say where they are.
+fn write_outputs(
+    out: &Path,
+    c: &Case,
+    summary: &case::Summary,
+    rows: &[Row],
+    profiles: &[Profile],
+    others: &[Curve],
+    snaps: Option<&SnapshotFiles>,
+) -> Result<()> {
+    let json = serde_json::to_string_pretty(summary)? + "\n";
+    let case_text = toml::to_string(&c.file)?;
+    write_atomic(&out.join("timeseries.csv"), timeseries_csv(rows).as_bytes())?;
+    write_atomic(&out.join("profiles.csv"), profiles_csv(profiles).as_bytes())?;
+    write_atomic(&out.join("case.toml"), case_text.as_bytes())?;
     write_atomic(&out.join("summary.json"), json.as_bytes())?;
-    print_summary(&run.case, &summary);
-    println!(
-        "wrote {}/{{summary.json, timeseries.csv, profiles.csv, case.toml}}",
-        out.display()
+    let main = Curve {
+        model: c.model,
+        rows,
+    };
+    let figs = figures::run_figures(c, main, others, profiles)?;
+    std::fs::create_dir_all(out.join("figures"))
+        .with_context(|| format!("cannot create {}", out.join("figures").display()))?;
+    for f in &figs {
+        write_atomic(&out.join(&f.file), &f.png)?;
+    }
+    let pvds = match snaps {
+        Some(s) => s.finish(out)?,
+        None => vec![],
+    };
+    let fig_list: Vec<(String, String)> = figs
+        .iter()
+        .map(|f| (f.file.clone(), f.caption.clone()))
+        .collect();
+    let empty = vec![];
+    let html = report::report(
+        c,
+        summary,
+        &figures::caption(c),
+        &fig_list,
+        snaps.map_or(&empty, |s| &s.png),
+        &case_text,
     );
-    Ok(summary)
+    write_atomic(&out.join("report.html"), html.as_bytes())?;
+    print_summary(c, summary);
+    let shown = out.display();
+    println!("wrote {shown}/");
+    println!("  summary.json, timeseries.csv, profiles.csv, case.toml, report.html");
+    println!(
+        "  figures/: {}",
+        figs.iter()
+            .map(|f| f.file.trim_start_matches("figures/"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if let Some(s) = snaps.filter(|s| !s.png.is_empty()) {
+        println!(
+            "  snapshots/: {} snapshots (snapshot.<step>.png, particles.<step>.vtu, target.<step>.vtp, dump.<step>.txt); {}",
+            s.png.len(),
+            pvds.join(", ")
+        );
+    }
+    Ok(())
 }
 
 fn fmt_opt(v: Option<f64>) -> String {
@@ -99,10 +341,16 @@ fn fmt_opt(v: Option<f64>) -> String {
 }
 
 fn print_summary(case: &Case, s: &case::Summary) {
-    println!(
-        "{} discs, {} steps (Δt = {:.4e} s) in {:.2} s: {:.3e} particle-steps/s",
-        s.n_particles, s.steps, s.dt, s.wall_seconds, s.particle_steps_per_second
-    );
+    match s.particle_steps_per_second {
+        Some(ps) => println!(
+            "{} discs, {} steps (Δt = {:.4e} s) in {:.2} s: {:.3e} particle-steps/s",
+            s.n_particles, s.steps, s.dt, s.wall_seconds, ps
+        ),
+        None => println!(
+            "{}: {} elements, {} steps in {:.2} s",
+            s.model, s.n_particles, s.steps, s.wall_seconds
+        ),
+    }
     let [a, b] = case.file.run.steady_window_t_bar;
     println!(
         "p̄_ss (mean over {a} ≤ t̄ ≤ {b}) = {}   foam, Eq. 15: {}",
@@ -215,7 +463,7 @@ pub fn check(path: &Path, sets: &[String]) -> Result<()> {
     Ok(())
 }
 
-fn p_dt(c: &Case) -> Result<f64> {
+pub fn p_dt(c: &Case) -> Result<f64> {
     let dt = case::setup::time_step(c).map_err(InputError::Case)?;
     let limit = dem::world::stability_limit(&case::setup::pair_model(c).map_err(InputError::Case)?);
     if dt > limit {

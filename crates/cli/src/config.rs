@@ -35,6 +35,22 @@ pub enum InputError {
     /// A value out of range or inconsistent keys.
     #[error("{0}")]
     Case(#[from] CaseError),
+    /// A folder that lacks what a command needs.
+    #[error("{path}: {message}")]
+    Folder {
+        /// Path.
+        path: String,
+        /// What is missing and how to make it.
+        message: String,
+    },
+    /// An external program that is not installed or cannot be started.
+    #[error("cannot run `{tool}`: {message}")]
+    Tool {
+        /// The program.
+        tool: String,
+        /// Why, and how to install it.
+        message: String,
+    },
     /// The initial-state file.
     #[error("column.initial = {path}: {message}")]
     Initial {

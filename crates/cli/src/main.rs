@@ -1,8 +1,13 @@
 //! `sandslug`: sand columns striking rigid targets.
 
 mod commands;
+mod compare;
 mod config;
+mod figures;
+mod lammps;
 mod output;
+mod report;
+mod snapshots;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -18,8 +23,24 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
+enum ExportWhat {
+    /// Write DIR/column.data (the initial state), DIR/in.sandslug (a LAMMPS deck with the same
+    /// physics) and DIR/case.toml (the case reading column.data).
+    Lammps {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output folder.
+        dir: PathBuf,
+        /// Override a key (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+}
+
+#[derive(Subcommand)]
 enum Command {
-    /// Run a case file and write summary.json, timeseries.csv, profiles.csv and case.toml.
+    /// Run a case file and write summary.json, timeseries.csv, profiles.csv, case.toml,
+    /// figures/, snapshots and report.html.
     Run {
         /// The case file (TOML).
         case: PathBuf,
@@ -30,6 +51,43 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
         /// Worker threads (default: all cores). Results are identical for any count.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Also take N particle snapshots evenly spaced from t = 0 to the end.
+        #[arg(long, value_name = "N")]
+        frames: Option<usize>,
+        /// Leave the foam FE curve out of a DEM run's figures.
+        #[arg(long)]
+        no_foam: bool,
+    },
+    /// Run DEM and both foam models on one case and compare them (compare.csv, compare.png).
+    Compare {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output folder (default: out/<case name>-compare).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a key (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Worker threads.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Export a case for another program.
+    Export {
+        #[command(subcommand)]
+        what: ExportWhat,
+    },
+    /// Run LAMMPS (`lmp`) and sandslug on a folder written by `sandslug export lammps` and
+    /// compare the momentum transferred by the sand over time.
+    CompareLammps {
+        /// The folder written by `sandslug export lammps`.
+        dir: PathBuf,
+        /// MPI ranks for LAMMPS (1: plain `lmp`; more: `mpirun -np N lmp`).
+        #[arg(long, default_value_t = 1)]
+        np: usize,
+        /// Worker threads for sandslug.
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -72,7 +130,19 @@ fn main() -> ExitCode {
             out,
             sets,
             threads,
-        } => commands::run(&case, out, &sets, threads),
+            frames,
+            no_foam,
+        } => commands::run(&case, out, &sets, threads, frames, no_foam),
+        Command::Compare {
+            case,
+            out,
+            sets,
+            threads,
+        } => compare::compare(&case, out, &sets, threads),
+        Command::Export {
+            what: ExportWhat::Lammps { case, dir, sets },
+        } => lammps::export(&case, &dir, &sets),
+        Command::CompareLammps { dir, np, threads } => lammps::compare(&dir, np, threads),
         Command::Check { case, sets } => commands::check(&case, &sets),
         Command::Demo { out, threads } => commands::demo(out, threads),
         Command::Bench {

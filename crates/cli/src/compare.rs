@@ -1,0 +1,142 @@
+//! `sandslug compare`: DEM and both foam models on one case, side by side.
+
+use crate::commands::{execute_with, preflight, set_threads, RunOptions, RunOutput};
+use crate::config::{load_case, InputError, Loaded};
+use crate::figures::{self, Curve};
+use crate::output::write_atomic;
+use anyhow::{Context, Result};
+use case::spec::{Case, ModelKind};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The case of `loaded` with `model.kind = model`, validated again.
+pub fn with_model(loaded: &Loaded, model: ModelKind) -> Result<Loaded, InputError> {
+    let mut file = loaded.case.file.clone();
+    file.model.kind = model;
+    Ok(Loaded {
+        case: file.validate()?,
+        base: loaded.base.clone(),
+    })
+}
+
+fn cell(v: Option<f64>) -> String {
+    v.map(|x| format!("{x}")).unwrap_or_default()
+}
+
+fn shown(v: Option<f64>, digits: usize) -> String {
+    v.map(|x| format!("{x:.digits$}"))
+        .unwrap_or_else(|| "—".into())
+}
+
+/// Shock width of a model's summary: measured (DEM) or the value the FE viscosity is set from
+/// (Eq. A6), with where it comes from.
+fn shock(c: &Case, model: ModelKind, s: &case::Summary) -> (Option<f64>, &'static str) {
+    match model {
+        ModelKind::Dem => (s.shock_width_over_D, "measured"),
+        ModelKind::FoamFe => (Some(c.file.foam.shock_width_d), "set (Eq. A6)"),
+        ModelKind::FoamAnalytic => (None, ""),
+    }
+}
+
+/// `compare.csv` and the printed table.
+fn table(c: &Case, runs: &[(ModelKind, RunOutput)]) -> (String, String) {
+    let mut csv = String::from(
+        "model,p_bar_ss,p_bar_ss_eq15,It_ss_over_I0,t_hat_ss,IR_ss_over_I0,shock_width_over_D,shock_width_source,wall_seconds\n",
+    );
+    // Written out: the combining macrons and hats would upset the column widths.
+    let mut txt =
+        String::from("model              p̄_ss    Ī_t^ss     t̂_ss   Ī_R^ss        w/D  wall [s]\n");
+    for (m, r) in runs {
+        let s = &r.summary;
+        let (w, src) = shock(c, *m, s);
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{},{}",
+            m.name(),
+            cell(s.p_bar_ss),
+            cell(s.p_bar_ss_eq15),
+            cell(s.It_ss_over_I0),
+            cell(s.t_hat_ss),
+            cell(s.IR_ss_over_I0),
+            cell(w),
+            src,
+            s.wall_seconds
+        );
+        let w_txt = match (*m, w) {
+            (ModelKind::FoamFe, Some(w)) => format!("{w:.1} set"),
+            _ => shown(w, 2),
+        };
+        let _ = writeln!(
+            txt,
+            "{:<14} {:>8} {:>9} {:>8} {:>8} {:>10} {:>9.2}",
+            m.name(),
+            shown(s.p_bar_ss, 4),
+            shown(s.It_ss_over_I0, 4),
+            shown(s.t_hat_ss, 3),
+            shown(s.IR_ss_over_I0, 4),
+            w_txt,
+            s.wall_seconds
+        );
+    }
+    (csv, txt)
+}
+
+/// `sandslug compare`.
+pub fn compare(
+    path: &Path,
+    out: Option<PathBuf>,
+    sets: &[String],
+    threads: Option<usize>,
+) -> Result<()> {
+    set_threads(threads)?;
+    let loaded = load_case(path, sets)?;
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from("out").join(format!(
+            "{}-compare",
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or("case".into())
+        ))
+    });
+    // Every variant is checked before anything is written.
+    let mut variants = vec![];
+    for m in ModelKind::ALL {
+        let l = with_model(&loaded, m)?;
+        preflight(&l)?;
+        variants.push((m, l));
+    }
+    std::fs::create_dir_all(&out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let opts = RunOptions {
+        foam_overlay: false,
+    };
+    let mut runs = vec![];
+    for (m, l) in &variants {
+        println!("== {} ==", m.name());
+        let r = execute_with(l, &out.join(m.name()), &opts)?;
+        runs.push((*m, r));
+    }
+    let c = &variants[0].1.case;
+    let (csv, txt) = table(c, &runs);
+    write_atomic(&out.join("compare.csv"), csv.as_bytes())?;
+    let curves: Vec<Curve> = runs
+        .iter()
+        .map(|(m, r)| Curve {
+            model: *m,
+            rows: &r.rows,
+        })
+        .collect();
+    let fig = figures::compare_figure(c, &curves)?;
+    write_atomic(&out.join(&fig.file), &fig.png)?;
+    println!();
+    println!("{}", figures::caption(c));
+    if let Some(p) = runs[0].1.summary.p_bar_ss_eq15 {
+        println!("Eq. 15: p̄_ss = {p:.4}");
+    }
+    print!("{txt}");
+    println!(
+        "wrote {0}/compare.csv, {0}/compare.png and {0}/{{dem,foam-fe,foam-analytic}}/",
+        out.display()
+    );
+    Ok(())
+}
