@@ -6,14 +6,47 @@ use crate::particles::Particles;
 use rayon::prelude::*;
 
 /// Per-chunk outcome of the first half step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DriftStat {
-    /// Largest squared displacement since the last rebuild [m²].
-    pub max_disp2: f64,
+    /// Bounding box of the non-frozen discs' displacements since the last rebuild
+    /// [dx_min, dx_max, dy_min, dy_max] [m] (empty: +∞, −∞, +∞, −∞).
+    pub disp_box: [f64; 4],
     /// Index of the first disc with a non-finite position or velocity, if any.
     pub non_finite: Option<usize>,
     /// A non-frozen disc has strayed from free flight far enough to reach a frozen one.
     pub frontier: bool,
+}
+
+impl Default for DriftStat {
+    fn default() -> Self {
+        DriftStat {
+            disp_box: [
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ],
+            non_finite: None,
+            frontier: false,
+        }
+    }
+}
+
+impl DriftStat {
+    /// True when some non-frozen disc was seen.
+    pub fn any(&self) -> bool {
+        self.disp_box[0] <= self.disp_box[1]
+    }
+
+    /// Largest |d_i − d_j| over all pairs of non-frozen discs is at most this [m]: the diagonal
+    /// of the displacement box (a Galilean shift of the whole set costs nothing).
+    pub fn spread(&self) -> f64 {
+        if !self.any() {
+            return 0.0;
+        }
+        let [a, b, c, d] = self.disp_box;
+        ((b - a) * (b - a) + (d - c) * (d - c)).sqrt()
+    }
 }
 
 /// The free-flight frontier: discs above `y_star` [m] are frozen and have moved by exactly
@@ -97,9 +130,11 @@ pub fn kick_drift(
                 if e2 > fr.tol2 && (clearance <= 0.0 || e2 >= clearance * clearance) {
                     st.frontier = true;
                 }
-                if d2 > st.max_disp2 {
-                    st.max_disp2 = d2;
-                }
+                let bx = &mut st.disp_box;
+                bx[0] = bx[0].min(dx);
+                bx[1] = bx[1].max(dx);
+                bx[2] = bx[2].min(dy);
+                bx[3] = bx[3].max(dy);
                 // NaN fails every comparison; ±inf fails `is_finite`.
                 if !d2.is_finite() && st.non_finite.is_none() {
                     st.non_finite = Some(lo + k);
@@ -108,7 +143,12 @@ pub fn kick_drift(
             st
         })
         .reduce(DriftStat::default, |a, b| DriftStat {
-            max_disp2: a.max_disp2.max(b.max_disp2),
+            disp_box: [
+                a.disp_box[0].min(b.disp_box[0]),
+                a.disp_box[1].max(b.disp_box[1]),
+                a.disp_box[2].min(b.disp_box[2]),
+                a.disp_box[3].max(b.disp_box[3]),
+            ],
             frontier: a.frontier || b.frontier,
             non_finite: match (a.non_finite, b.non_finite) {
                 (Some(i), Some(j)) => Some(i.min(j)),

@@ -101,13 +101,8 @@ impl Pipeline {
         w.target.drift(dt);
 
         let t1 = self.tick();
-        // 2. Rebuild the neighbour list once a disc (or the target) has used up half the skin.
-        let half_skin = 0.5 * w.neighbors.skin;
-        //    Frozen discs move rigidly; the rest must not stray towards them (the frontier).
-        if drift.max_disp2.sqrt() > half_skin
-            || (w.target.y - w.target.y_ref).abs() > half_skin
-            || drift.frontier
-        {
+        // 2. Rebuild the neighbour list once it (or a wall candidate list) may have gone stale.
+        if w.always_rebuild || list_stale(w, &drift) {
             self.rebuild(w)?;
         }
         let t2 = self.tick();
@@ -204,6 +199,38 @@ impl Pipeline {
         }
         Ok(())
     }
+}
+
+/// Whether some pair of discs, or a disc and a plane, may have closed the skin since the last
+/// rebuild, so that a contact could be missing from the lists.
+///
+/// - Non-frozen pairs: |d_i − d_j| is at most the diagonal of the box holding every displacement
+///   (a common drift of all discs costs nothing).
+/// - Non-frozen against frozen: the frontier test in the drift.
+/// - Discs not listed near the target had a gap of at least the skin, which closes by
+///   Δx_t − Δy_i; near a side wall likewise by |Δx_i|.
+/// - Frozen discs lie more than y* − (x_t + R) above the target and all move by u.
+fn list_stale(w: &World, d: &integrate::DriftStat) -> bool {
+    use crate::boundary::Lateral;
+    let skin = w.neighbors.skin;
+    let walls = matches!(w.walls.lateral, Lateral::Walls { .. });
+    let dyt = w.target.y - w.target.y_ref;
+    if d.frontier || d.spread() >= skin {
+        return true;
+    }
+    if d.any()
+        && (dyt - d.disp_box[2] >= skin || (walls && d.disp_box[1].max(-d.disp_box[0]) >= skin))
+    {
+        return true;
+    }
+    if w.neighbors.frozen > 0 {
+        let u = w.free_shift;
+        let clearance = w.frozen_above - w.target.y_ref - w.disc.radius() - 1e-9 * w.disc.diameter;
+        if dyt - u.y >= clearance || (walls && u.x.abs() >= skin) {
+            return true;
+        }
+    }
+    false
 }
 
 /// Height above which untouched discs can be frozen: the highest disturbed disc (or the target's

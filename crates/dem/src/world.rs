@@ -100,6 +100,9 @@ pub struct World {
     /// Use the free-flight shortcut (freeze undisturbed discs; default on). Off gives the plain
     /// path, for comparison.
     pub free_flight: bool,
+    /// Rebuild the neighbour list at every step (diagnostics: makes two runs that differ only in
+    /// what the lists leave out comparable bit for bit). Default off.
+    pub always_rebuild: bool,
     /// Touching disc pairs in the current step.
     pub pair_contacts: u64,
 }
@@ -190,6 +193,7 @@ impl World {
             free_shift: Vec2::ZERO,
             frozen_above: f64::INFINITY,
             free_flight: true,
+            always_rebuild: false,
             pair_contacts: 0,
             particles: Particles::default(),
         };
@@ -284,6 +288,18 @@ pub fn chunked_sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
 }
 
 impl World {
+    /// Mechanical energy of the closed system [J]: the discs' kinetic and rotational energy, the
+    /// energy stored in the contact springs, and a free target's kinetic energy. With e ≤ 1 and
+    /// fixed planes it can only fall (up to the integrator's O(Δt²) error); growth means the run
+    /// has gone unstable.
+    pub fn mechanical_energy(&self) -> f64 {
+        let target = match self.target.kind {
+            TargetKind::Fixed => 0.0,
+            TargetKind::Free { mass } => 0.5 * mass * self.target.v * self.target.v,
+        };
+        self.kinetic_energy() + self.rotational_energy() + self.elastic_energy() + target
+    }
+
     /// Elastic energy stored in the contact springs [J]: ½K_nδ² + ½K_sξ² over touching pairs and
     /// disc–plane contacts.
     pub fn elastic_energy(&self) -> f64 {

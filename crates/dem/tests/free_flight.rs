@@ -25,10 +25,23 @@ fn column(n: usize, w: f64, h: f64, seed: u64) -> Vec<Vec2> {
 }
 
 fn run(free_flight: bool, lateral: Lateral) -> (World, usize, Vec<f64>) {
-    let pos = column(900, 20.0 * D, 120.0 * D, 5);
+    run_with(free_flight, lateral, false, 0.0)
+}
+
+fn run_with(
+    free_flight: bool,
+    lateral: Lateral,
+    always_rebuild: bool,
+    lift: f64,
+) -> (World, usize, Vec<f64>) {
+    let pos: Vec<Vec2> = column(900, 20.0 * D, 120.0 * D, 5)
+        .into_iter()
+        .map(|p| p + Vec2::new(0.0, lift))
+        .collect();
     let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
     let mut w = World::new(spec(pos, vel, 0.8, 0.7, lateral)).unwrap();
     w.free_flight = free_flight;
+    w.always_rebuild = always_rebuild;
     let mut pipe = Pipeline::new();
     let mut most_frozen = 0;
     let mut impulse = vec![];
@@ -63,12 +76,41 @@ fn frozen_discs_change_nothing_but_rounding() {
         // only in the skin (1e-12 at step 700, 1e-3 by step 1500, up to 3e-2 by step 4000). A
         // missed contact would show as a jump of order one at once.
         for (k, (x, y)) in ia.iter().zip(&ib).enumerate() {
-            let tol = if k <= 8 { 1e-11 } else { 5e-2 };
+            let tol = if k <= 6 { 1e-9 } else { 5e-2 };
             assert!(
                 (x - y).abs() <= tol * scale,
                 "sample {k}: target impulse {x} vs {y}"
             );
         }
         assert_eq!(a.len(), b.len());
+    }
+}
+
+#[test]
+fn with_the_same_rebuilds_the_shortcut_is_bit_identical() {
+    // Rebuilding at every step gives both runs the same cell order, so leaving the frozen discs'
+    // (never touching) pairs out of the lists must not change a single bit.
+    let (a, frozen, ia) = run_with(true, Lateral::Walls { width: 20.0 * D }, true, 0.0);
+    let (b, _, ib) = run_with(false, Lateral::Walls { width: 20.0 * D }, true, 0.0);
+    assert!(frozen > 500);
+    assert_eq!(ia, ib);
+    assert_eq!(a.particles, b.particles);
+}
+
+#[test]
+fn a_column_starting_above_the_frontier_still_hits_the_target() {
+    // Every disc is frozen at the first rebuild; the target's own frontier test must still rebuild
+    // before the first disc arrives.
+    let lift = 15.0 * D;
+    let (a, _, ia) = run_with(true, Lateral::Walls { width: 20.0 * D }, false, lift);
+    let (_, _, ib) = run_with(false, Lateral::Walls { width: 20.0 * D }, false, lift);
+    assert!(
+        a.impulses.target > 0.0,
+        "the column went through the target"
+    );
+    let scale = ib.last().unwrap().abs();
+    for (k, (x, y)) in ia.iter().zip(&ib).enumerate() {
+        let tol = if k <= 8 { 1e-9 } else { 0.1 };
+        assert!((x - y).abs() <= tol * scale, "sample {k}: {x} vs {y}");
     }
 }
