@@ -327,4 +327,21 @@ pub enum CaseError {
     /// The foam model refused the set-up (e.g. too much work for `foam.elements`).
     #[error("foam model: {0} (see the [foam] table: elements, modulus_scale, shock_width_D)")]
     Foam(#[from] foam::FoamError),
+
+    /// A checkpoint could not be used.
+    #[error("checkpoint: {0}")]
+    Checkpoint(String),
+
+    /// The energy guard stopped the run.
+    #[error(
+        "step {step}: the mechanical energy grew by {:.1}% since t = 0, which a dissipative \
+         system cannot do — the run went unstable: lower run.dt_fraction (Δt = t_c × dt_fraction)",
+        growth * 100.0
+    )]
+    EnergyGrowth {
+        /// Step number.
+        step: u64,
+        /// Relative growth.
+        growth: f64,
+    },
 }

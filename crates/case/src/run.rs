@@ -146,7 +146,32 @@ pub struct Run {
     i0: Option<f64>,
     steady: SteadyDetector,
     done: bool,
+    initial_energy: f64,
 }
+
+/// The output cursors and accumulators of a run, for checkpoints.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cursors {
+    /// Index of the next profile time.
+    pub next_profile: usize,
+    /// Index of the next snapshot time.
+    pub next_snapshot: usize,
+    /// Areal target impulse at the last row [N·s/m²].
+    pub last_impulse: f64,
+    /// Mechanical energy at t = 0 [J] (the energy guard's reference).
+    pub initial_energy: f64,
+    /// The run has ended.
+    pub done: bool,
+    /// The steady detector's anchor (t, I_t, sand momentum).
+    pub steady_anchor: Option<(f64, f64, f64)>,
+    /// The steady detector's tolerance.
+    pub steady_tol: Option<f64>,
+}
+
+/// A run whose mechanical energy grows beyond this factor of its initial value has gone unstable
+/// (with e ≤ 1 and rigid planes the energy can only fall, up to Velocity Verlet's O(Δt²)
+/// fluctuation of about 1e-3).
+pub const ENERGY_GROWTH_LIMIT: f64 = 1.05;
 
 impl Run {
     /// Build the world for `positions` [m] and evaluate the initial forces.
@@ -187,7 +212,9 @@ impl Run {
             i0,
             steady,
             done: false,
+            initial_energy: 0.0,
         };
+        run.initial_energy = run.world.mechanical_energy();
         run.record_row(0.0);
         run.take_due_profiles();
         run.take_due_snapshots();
@@ -230,6 +257,7 @@ impl Run {
                 let interval = (s - self.rows.last().map_or(0, |_| self.last_row_step())) as f64
                     * self.world.dt;
                 self.record_row(interval);
+                self.energy_guard()?;
                 let last = self.rows[self.rows.len() - 1];
                 if self.steady.update(&last) && self.case.end_steady {
                     self.done = true;
@@ -242,6 +270,46 @@ impl Run {
             }
         }
         Ok(self.done)
+    }
+
+    /// The energy guard, run at every output row: the closed system's mechanical energy must
+    /// not grow.
+    fn energy_guard(&self) -> Result<(), CaseError> {
+        let e = self.world.mechanical_energy();
+        if self.initial_energy > 0.0 && e > ENERGY_GROWTH_LIMIT * self.initial_energy {
+            return Err(CaseError::EnergyGrowth {
+                step: self.world.step,
+                growth: e / self.initial_energy - 1.0,
+            });
+        }
+        Ok(())
+    }
+
+    /// The output cursors and accumulators (for checkpoints).
+    pub fn cursors(&self) -> Cursors {
+        Cursors {
+            next_profile: self.next_profile,
+            next_snapshot: self.next_snapshot,
+            last_impulse: self.last_impulse,
+            initial_energy: self.initial_energy,
+            done: self.done,
+            steady_anchor: self.steady.anchor,
+            steady_tol: self.steady.tol,
+        }
+    }
+
+    /// Install restored rows, profiles and cursors (the world is restored separately).
+    pub(crate) fn set_restored(&mut self, rows: Vec<Row>, profiles: Vec<Profile>, c: Cursors) {
+        self.rows = rows;
+        self.profiles = profiles;
+        self.snapshots.clear();
+        self.next_profile = c.next_profile;
+        self.next_snapshot = c.next_snapshot;
+        self.last_impulse = c.last_impulse;
+        self.initial_energy = c.initial_energy;
+        self.done = c.done;
+        self.steady.anchor = c.steady_anchor;
+        self.steady.tol = c.steady_tol;
     }
 
     fn last_row_step(&self) -> u64 {
