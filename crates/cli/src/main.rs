@@ -6,8 +6,10 @@ mod config;
 mod figures;
 mod lammps;
 mod output;
+mod paper;
 mod report;
 mod snapshots;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -120,6 +122,46 @@ enum Command {
         #[arg(long)]
         write_data: Option<PathBuf>,
     },
+    /// Run a parametric sweep (grid or zip over case keys); resumable. See README.
+    Sweep {
+        /// The sweep file (TOML: base case, [axes], [[figure]]).
+        sweep: PathBuf,
+        /// Output folder (default: out/<sweep name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a key of the base case (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Points run at once (the threads are shared out between them).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Worker threads in all (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run at most N unfinished points, then stop (rerun to go on).
+        #[arg(long, value_name = "N")]
+        limit: Option<usize>,
+        /// Validate every point and list them; run nothing.
+        #[arg(long)]
+        dry_run: bool,
+    },
+    /// Redraw a figure of the paper from built-in sweeps and check the claims it bears on.
+    Paper {
+        /// 5b, 7, 8a, 8b, 8c, 9a, 9b, 13, 14a, 14b, 15, 16, 17a, 17b, 19a, 19b, or all.
+        fig: String,
+        /// quick (minutes per figure on 2 cores), paper (the paper's sizes) or tiny (tests).
+        #[arg(long, default_value = "quick")]
+        scale: String,
+        /// Output folder (default: out/paper-<scale>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Points run at once (default: one per thread).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Worker threads in all (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -150,6 +192,22 @@ fn main() -> ExitCode {
             steps,
             write_data,
         } => commands::bench(threads, steps, write_data),
+        Command::Sweep {
+            sweep,
+            out,
+            sets,
+            jobs,
+            threads,
+            limit,
+            dry_run,
+        } => sweep::command(&sweep, out, &sets, jobs, threads, limit, dry_run),
+        Command::Paper {
+            fig,
+            scale,
+            out,
+            jobs,
+            threads,
+        } => paper::command(&fig, &scale, out, jobs, threads),
     };
     match res {
         Ok(()) => ExitCode::SUCCESS,

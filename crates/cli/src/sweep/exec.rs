@@ -1,0 +1,387 @@
+//! Running a sweep's points: resume, scheduling over jobs, atomic point folders and the
+//! aggregate tables.
+//!
+//! * A point is **finished** when `DIR/points/<name>/summary.json` exists and the folder's
+//!   `case.toml` equals the point's resolved case. Finished points are not run again.
+//! * A point runs into `DIR/points/.partial-<name>` and is renamed into place only once every
+//!   file is written, so `DIR/points/<name>` is always a complete run (of this case or of an
+//!   earlier one). A leftover `.partial-*` from a killed sweep is removed and redone.
+//! * `sweep.csv` and `timings.csv` are rewritten atomically after each point, with the rows of
+//!   the finished points in point order.
+//! * With `jobs` > 1, points run concurrently, each job in its own rayon pool of
+//!   `threads/jobs` threads. Runs are deterministic for any thread count, so the results do
+//!   not depend on `jobs`.
+
+use super::console::{hms, Console};
+use super::file::{point_label, Point, Sweep};
+use super::table::{sweep_csv, timings_csv, Ordered, TableRow};
+use crate::output::write_atomic;
+use anyhow::{anyhow, Context, Result};
+use case::Case;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Points run at once.
+    pub jobs: usize,
+    /// Threads shared out over the jobs.
+    pub threads: usize,
+    /// Run at most this many unfinished points, then stop (the rest stay unfinished).
+    pub limit: Option<usize>,
+}
+
+impl Options {
+    /// `jobs` and `threads` with defaults (1 job, every core).
+    pub fn new(jobs: Option<usize>, threads: Option<usize>, limit: Option<usize>) -> Options {
+        let threads = threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .max(1);
+        Options {
+            jobs: jobs.unwrap_or(1).max(1),
+            threads,
+            limit,
+        }
+    }
+}
+
+/// What a sweep did.
+#[derive(Debug, Default)]
+pub struct Outcome {
+    /// Summary of every point that is finished (by index), `None` for the others.
+    pub results: Vec<Option<Ordered>>,
+    /// Points run by this call.
+    pub ran: usize,
+    /// Points found finished and reused.
+    pub reused: usize,
+    /// Points that failed: index and message.
+    pub failed: Vec<(usize, String)>,
+    /// Points left for a later call (by `limit`).
+    pub deferred: usize,
+    /// Wall-clock seconds of this call.
+    pub seconds: f64,
+}
+
+/// A rough cost of a case (discs × steps) for the ETA.
+pub fn estimated_cost(c: &Case) -> f64 {
+    let d = c.diameter;
+    let n =
+        c.rel_density * (c.width / d) * (c.simulated_height() / d) / std::f64::consts::FRAC_PI_4;
+    let dt = case::setup::time_step(c).unwrap_or(c.end_time / 1e4);
+    let steps = (c.end_time / dt).max(1.0);
+    let model = toml::Table::try_from(&c.file)
+        .ok()
+        .and_then(|t| t.get("model")?.get("kind")?.as_str().map(str::to_string));
+    match model.as_deref() {
+        None | Some("dem") => n * steps,
+        // The foam models are 1D: orders of magnitude cheaper.
+        Some(_) => 1e-3 * n * steps,
+    }
+}
+
+/// Folder of the points.
+pub fn points_dir(dir: &Path) -> PathBuf {
+    dir.join("points")
+}
+
+/// The summary of a finished point, `None` when it is not finished.
+pub fn finished(dir: &Path, p: &Point) -> Option<Ordered> {
+    let d = points_dir(dir).join(&p.dir_name);
+    let summary = std::fs::read_to_string(d.join("summary.json")).ok()?;
+    let case = std::fs::read_to_string(d.join("case.toml")).ok()?;
+    let t: toml::Table = case.parse().ok()?;
+    if t != p.resolved {
+        return None;
+    }
+    Ordered::parse(&summary).ok()
+}
+
+fn run_point(dir: &Path, p: &Point) -> Result<Ordered> {
+    let pd = points_dir(dir);
+    let final_dir = pd.join(&p.dir_name);
+    let partial = pd.join(format!(".partial-{}", p.dir_name));
+    if partial.exists() {
+        std::fs::remove_dir_all(&partial)
+            .with_context(|| format!("cannot remove {}", partial.display()))?;
+    }
+    // The foam FE overlay of a DEM run's own figures is left out: a sweep runs the foam
+    // models as points of their own when it wants them.
+    let opts = crate::commands::RunOptions {
+        foam_overlay: false,
+    };
+    crate::commands::execute_with(&p.loaded, &partial, &opts)?;
+    if final_dir.exists() {
+        let stale = pd.join(format!(".stale-{}", p.dir_name));
+        if stale.exists() {
+            std::fs::remove_dir_all(&stale)
+                .with_context(|| format!("cannot remove {}", stale.display()))?;
+        }
+        std::fs::rename(&final_dir, &stale)
+            .with_context(|| format!("cannot move {} aside", final_dir.display()))?;
+        std::fs::rename(&partial, &final_dir)
+            .with_context(|| format!("cannot rename {} into place", partial.display()))?;
+        let _ = std::fs::remove_dir_all(&stale);
+    } else {
+        std::fs::rename(&partial, &final_dir)
+            .with_context(|| format!("cannot rename {} into place", partial.display()))?;
+    }
+    let text = std::fs::read_to_string(final_dir.join("summary.json"))
+        .with_context(|| format!("{} has no summary.json", final_dir.display()))?;
+    Ordered::parse(&text).with_context(|| format!("{}/summary.json", final_dir.display()))
+}
+
+struct State {
+    results: Vec<Option<Ordered>>,
+    ran_now: Vec<bool>,
+    failed: Vec<(usize, String)>,
+    running: usize,
+    done_now: usize,
+    done_cost: f64,
+}
+
+/// Write `sweep.csv` and `timings.csv` for the finished points.
+pub fn write_tables(
+    dir: &Path,
+    sweep: &Sweep,
+    points: &[Point],
+    results: &[Option<Ordered>],
+    ran_now: &[bool],
+) -> Result<()> {
+    let rows: Vec<(TableRow, bool)> = points
+        .iter()
+        .zip(results)
+        .zip(ran_now)
+        .filter_map(|((p, r), &ran)| {
+            r.as_ref().map(|s| {
+                (
+                    TableRow {
+                        index: p.index,
+                        dir: &p.dir_name,
+                        values: &p.values,
+                        summary: s,
+                    },
+                    ran,
+                )
+            })
+        })
+        .collect();
+    let plain: Vec<TableRow> = rows
+        .iter()
+        .map(|(r, _)| TableRow {
+            index: r.index,
+            dir: r.dir,
+            values: r.values,
+            summary: r.summary,
+        })
+        .collect();
+    write_atomic(
+        &dir.join("sweep.csv"),
+        sweep_csv(&sweep.axes, &plain).as_bytes(),
+    )?;
+    write_atomic(&dir.join("timings.csv"), timings_csv(&rows).as_bytes())?;
+    Ok(())
+}
+
+/// `points.csv`: the plan (index, folder, axis values), written before anything runs.
+pub fn plan_csv(sweep: &Sweep, points: &[Point]) -> String {
+    use super::table::csv_cell;
+    let mut s = String::from("index,point");
+    for a in &sweep.axes {
+        s.push(',');
+        s.push_str(&csv_cell(&a.key));
+    }
+    s.push('\n');
+    for p in points {
+        s.push_str(&format!("{},{}", p.index, csv_cell(&p.dir_name)));
+        for v in &p.values {
+            s.push(',');
+            s.push_str(&csv_cell(&super::file::value_text(v)));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Run the unfinished points of `sweep` into `dir` (created if needed).
+pub fn run(
+    sweep: &Sweep,
+    points: &[Point],
+    dir: &Path,
+    opts: &Options,
+    console: &Console,
+    name: &str,
+) -> Result<Outcome> {
+    let start = Instant::now();
+    let pd = points_dir(dir);
+    std::fs::create_dir_all(&pd)
+        .with_context(|| format!("cannot create the output folder {}", pd.display()))?;
+    write_atomic(&dir.join("points.csv"), plan_csv(sweep, points).as_bytes())?;
+    let mut results: Vec<Option<Ordered>> = points.iter().map(|p| finished(dir, p)).collect();
+    let reused = results.iter().filter(|r| r.is_some()).count();
+    let mut todo: Vec<usize> = (0..points.len())
+        .filter(|&k| results[k].is_none())
+        .collect();
+    let deferred = match opts.limit {
+        Some(l) if l < todo.len() => {
+            let d = todo.len() - l;
+            todo.truncate(l);
+            d
+        }
+        _ => 0,
+    };
+    let total_cost: f64 = todo.iter().map(|&k| points[k].cost).sum();
+    console.line(&format!(
+        "{name}: {} points, {reused} finished before, {} to run{} ({} job{}, {} thread{} each)",
+        points.len(),
+        todo.len(),
+        if deferred > 0 {
+            format!(", {deferred} left for later (--limit)")
+        } else {
+            String::new()
+        },
+        opts.jobs,
+        if opts.jobs == 1 { "" } else { "s" },
+        (opts.threads / opts.jobs).max(1),
+        if (opts.threads / opts.jobs).max(1) == 1 {
+            ""
+        } else {
+            "s"
+        },
+    ));
+    let ran_now = vec![false; points.len()];
+    write_tables(dir, sweep, points, &results, &ran_now)?;
+    let state = Mutex::new(State {
+        results: std::mem::take(&mut results),
+        ran_now,
+        failed: vec![],
+        running: 0,
+        done_now: 0,
+        done_cost: 0.0,
+    });
+    let next = AtomicUsize::new(0);
+    let finished_flag = AtomicBool::new(false);
+    let per_job = (opts.threads / opts.jobs).max(1);
+    let jobs = opts.jobs.min(todo.len()).max(1);
+    let n_todo = todo.len();
+    let status = |st: &State| {
+        let el = start.elapsed().as_secs_f64();
+        let eta = if st.done_cost > 0.0 {
+            hms(el * (total_cost - st.done_cost).max(0.0) / st.done_cost)
+        } else {
+            "?".into()
+        };
+        let done_all = st.results.iter().filter(|r| r.is_some()).count();
+        format!(
+            "{name}: {done_all}/{} points done, {} running, {} failed | elapsed {} | ETA {eta}",
+            points.len(),
+            st.running,
+            st.failed.len(),
+            hms(el)
+        )
+    };
+    let table_err: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    std::thread::scope(|s| {
+        if console.is_terminal() && n_todo > 0 {
+            s.spawn(|| {
+                while !finished_flag.load(Ordering::Relaxed) {
+                    if let Ok(st) = state.lock() {
+                        console.status(&status(&st));
+                    }
+                    std::thread::sleep(Duration::from_millis(500));
+                }
+            });
+        }
+        let mut handles = vec![];
+        for _ in 0..jobs {
+            handles.push(s.spawn(|| -> Result<()> {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(per_job)
+                    .build()
+                    .context("cannot set up a thread pool")?;
+                loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    if k >= todo.len() {
+                        return Ok(());
+                    }
+                    let idx = todo[k];
+                    let p = &points[idx];
+                    if let Ok(mut st) = state.lock() {
+                        st.running += 1;
+                    }
+                    let t0 = Instant::now();
+                    let res = pool.install(|| run_point(dir, p));
+                    let secs = t0.elapsed().as_secs_f64();
+                    let mut st = match state.lock() {
+                        Ok(g) => g,
+                        Err(e) => e.into_inner(),
+                    };
+                    st.running -= 1;
+                    st.done_now += 1;
+                    st.done_cost += p.cost;
+                    let label = point_label(&sweep.axes, &p.values);
+                    match res {
+                        Ok(sum) => {
+                            st.results[idx] = Some(sum);
+                            st.ran_now[idx] = true;
+                            if !console.is_terminal() {
+                                console.line(&format!(
+                                    "{name}: [{}/{}] point {} ({label}) done in {secs:.1} s",
+                                    st.done_now, n_todo, p.dir_name
+                                ));
+                            }
+                        }
+                        Err(e) => {
+                            let msg = format!("{e:#}");
+                            console.line(&format!(
+                                "{name}: point {} ({label}) failed: {msg}",
+                                p.dir_name
+                            ));
+                            st.failed.push((idx, msg));
+                        }
+                    }
+                    if let Err(e) = write_tables(dir, sweep, points, &st.results, &st.ran_now) {
+                        if let Ok(mut te) = table_err.lock() {
+                            te.get_or_insert(e);
+                        }
+                    }
+                }
+            }));
+        }
+        let mut first_err = None;
+        for h in handles {
+            match h.join() {
+                Ok(Ok(())) => {}
+                Ok(Err(e)) => {
+                    first_err.get_or_insert(e);
+                }
+                Err(_) => {
+                    first_err.get_or_insert(anyhow!("a sweep worker panicked"));
+                }
+            }
+        }
+        finished_flag.store(true, Ordering::Relaxed);
+        if let Some(e) = first_err {
+            if let Ok(mut te) = table_err.lock() {
+                te.get_or_insert(e);
+            }
+        }
+    });
+    console.clear();
+    if let Some(e) = table_err.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let st = state.into_inner().unwrap_or_else(|e| e.into_inner());
+    let mut failed = st.failed;
+    failed.sort_by_key(|f| f.0);
+    Ok(Outcome {
+        results: st.results,
+        ran: st.done_now - failed.len(),
+        reused,
+        failed,
+        deferred,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
