@@ -379,6 +379,11 @@ pub fn check(path: &Path, sets: &[String]) -> Result<()> {
         initial_positions(&loaded)?;
     }
     let c = &loaded.case;
+    let fe = if c.model == ModelKind::FoamFe {
+        Some(foam_model::fe_check(c, None).map_err(InputError::Case)?)
+    } else {
+        None
+    };
     let pair = case::setup::pair_model(c).map_err(InputError::Case)?;
     let p = &c.file.particles;
     let tw = case::setup::wall_model(c, c.file.target.restitution, c.file.target.friction)
@@ -460,6 +465,26 @@ pub fn check(path: &Path, sets: &[String]) -> Result<()> {
         n * steps
     );
     println!("  discs ≈ {n}   memory ≈ {:.0} MB", n * 400.0 / 1e6);
+    println!(
+        "  model: {}   foam: ρ̄_max = {}, ε_D = {:.4}, p̄_ss (Eq. 15) = {}",
+        c.model.name(),
+        c.file.foam.rho_max,
+        c.eps_d(),
+        fmt_opt(case::run::eq15_p_bar(c))
+    );
+    if let Some(s) = fe {
+        let elements = c.file.foam.elements;
+        let steps = s.steps_per_output * s.outputs;
+        println!(
+            "  foam FE: {elements} elements of {:.3} D over {:.1} D, E = {:.4e} Pa, c_L = {:.1} m/s, Δt = {:.4e} s, {steps} steps, {:.2e} element-steps",
+            s.element_length / d,
+            s.column_length / d,
+            s.modulus,
+            s.wave_speed,
+            s.dt,
+            steps as f64 * elements as f64
+        );
+    }
     Ok(())
 }
 

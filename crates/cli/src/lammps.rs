@@ -509,3 +509,26 @@ fn report(
     );
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thermo_rows_are_read_from_a_log() {
+        let log = "LAMMPS (29 Sep 2021)\nPer MPI rank memory allocation\n\
+            Step Time Atoms c_pys c_pxs KinEng \n\
+            0 0 5166 -0.21908811 0 54.772027 \n\
+            WARNING: something (src/x.cpp:1)\n\
+            167 4.0090319e-06 5166 -0.21247375 1.2e-07 52.117 \n\
+            Loop time of 3.12017 on 1 procs for 3999 steps with 5166 atoms\n\
+            1000 junk after the loop\n";
+        let t = parse_thermo(log);
+        assert_eq!(t.len(), 2);
+        assert_eq!(t[0].step, 0);
+        assert_eq!(t[1].step, 167);
+        assert_eq!(t[1].atoms, 5166);
+        assert_eq!(t[1].pys, -0.21247375);
+        assert_eq!(t[1].ke, 52.117);
+    }
+}
