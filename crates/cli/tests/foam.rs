@@ -16,7 +16,11 @@ fn good(name: &str) -> PathBuf {
 
 fn run(case: &Path, out: &Path, sets: &[&str]) -> serde_json::Value {
     let mut cmd = bin();
-    cmd.arg("run").arg(case).arg("--out").arg(out).arg("--no-foam");
+    cmd.arg("run")
+        .arg(case)
+        .arg("--out")
+        .arg(out)
+        .arg("--no-foam");
     for s in sets {
         cmd.args(["--set", s]);
     }
@@ -87,7 +91,10 @@ fn foam_fe_free_target_stiff_foam_gives_eq22() {
     assert!((mbar - 1.0).abs() < 1e-12);
     let eq22 = foam::closed::plastic_collision_impulse_ratio(mbar).unwrap();
     let it = f(&s, "It_ss_over_I0");
-    assert!((it / eq22 - 1.0).abs() < 0.01, "Ī_t^ss = {it}, Eq. 22 = {eq22}");
+    assert!(
+        (it / eq22 - 1.0).abs() < 0.01,
+        "Ī_t^ss = {it}, Eq. 22 = {eq22}"
+    );
     // The plastic-collision ODE gives Eq. 22 to round-off, and t̂_ss near Eq. 23.
     let a = run(
         &good("free_quick"),
@@ -97,7 +104,10 @@ fn foam_fe_free_target_stiff_foam_gives_eq22() {
     assert!((f(&a, "It_ss_over_I0") / eq22 - 1.0).abs() < 1e-9);
     let eq23 = foam::closed::plastic_collision_time(f(&a, "eps_d"), mbar).unwrap();
     let t = f(&a, "t_hat_ss");
-    assert!(t <= eq23 * 1.001 && t > 0.9 * eq23, "t̂_ss = {t}, Eq. 23 = {eq23}");
+    assert!(
+        t <= eq23 * 1.001 && t > 0.9 * eq23,
+        "t̂_ss = {t}, Eq. 23 = {eq23}"
+    );
 }
 
 fn keys(s: &serde_json::Value) -> BTreeSet<String> {
@@ -137,7 +147,11 @@ fn foam_runs_write_the_same_keys_and_columns_as_dem() {
             }
         }
         if case == "tiny" {
-            let s = run(&good(case), &tmp.path().join("t"), &["model.kind=foam-analytic"]);
+            let s = run(
+                &good(case),
+                &tmp.path().join("t"),
+                &["model.kind=foam-analytic"],
+            );
             assert_eq!(s["n_particles"].as_u64(), Some(0));
         }
     }
@@ -157,9 +171,10 @@ fn compare_writes_its_files() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for m in ["dem", "foam-fe", "foam-analytic"] {
-        let s: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join(m).join("summary.json")).unwrap())
-                .unwrap();
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join(m).join("summary.json")).unwrap(),
+        )
+        .unwrap();
         assert_eq!(s["model"], m);
         assert!(stdout.contains(m));
     }
@@ -199,7 +214,10 @@ fn steady_end_triggers_with_sand_riding_on_a_free_target() {
     let end_t_bar = f(&s, "end_t_bar");
     let h = f(&s, "H_over_D");
     let t_hat_end = end_t_bar / h;
-    assert!(t_hat_end < 2.5, "ran to t̂ = {t_hat_end}: steady end not detected");
+    assert!(
+        t_hat_end < 2.5,
+        "ran to t̂ = {t_hat_end}: steady end not detected"
+    );
     assert!(t_hat_end > f(&s, "t_hat_ss"));
     let v = f(&s, "target_final_velocity_over_v0");
     assert!((v - 0.5).abs() < 0.05, "v_t/v0 = {v}");

@@ -26,7 +26,12 @@ fn run_tiny(out: &Path) -> serde_json::Value {
         .arg(good("tiny"))
         .arg("--out")
         .arg(out)
-        .args(["--set", "run.snapshot_times_t_bar=[20, 75]", "--frames", "3"])
+        .args([
+            "--set",
+            "run.snapshot_times_t_bar=[20, 75]",
+            "--frames",
+            "3",
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -44,13 +49,20 @@ fn run_writes_figures_snapshots_and_a_report() {
 
     // Figures: the tiny case is a finite column on a fixed target.
     for f in ["pressure", "impulse", "profiles"] {
-        assert_eq!(png_size(&out.join(format!("figures/{f}.png"))), (900, 600), "{f}");
+        assert_eq!(
+            png_size(&out.join(format!("figures/{f}.png"))),
+            (900, 600),
+            "{f}"
+        );
     }
     assert!(!out.join("figures/target_velocity.png").exists());
 
     // One snapshot per distinct requested time: 0, 20, 75, 150 (75 twice).
     let case = std::fs::read_to_string(out.join("case.toml")).unwrap();
-    assert!(case.contains("snapshot_times_t_bar = [0.0, 20.0, 75.0, 150.0]"), "{case}");
+    assert!(
+        case.contains("snapshot_times_t_bar = [0.0, 20.0, 75.0, 150.0]"),
+        "{case}"
+    );
     let mut pngs: Vec<PathBuf> = std::fs::read_dir(out.join("snapshots"))
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -75,15 +87,28 @@ fn run_writes_figures_snapshots_and_a_report() {
         assert!(f.ends_with(".vtu"));
         let text = std::fs::read(out.join(f)).unwrap();
         let head = String::from_utf8_lossy(&text[..text.len().min(400)]).to_string();
-        assert!(head.contains(&format!("NumberOfPoints=\"{n}\"")), "{f}: {head}");
+        assert!(
+            head.contains(&format!("NumberOfPoints=\"{n}\"")),
+            "{f}: {head}"
+        );
     }
     let vtu_count = std::fs::read_dir(out.join("snapshots"))
         .unwrap()
-        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "vtu"))
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "vtu")
+        })
         .count();
     assert_eq!(vtu_count, files.len());
     let tpvd = std::fs::read_to_string(out.join("target.pvd")).unwrap();
-    for f in tpvd.split("file=\"").skip(1).map(|r| r.split('"').next().unwrap()) {
+    for f in tpvd
+        .split("file=\"")
+        .skip(1)
+        .map(|r| r.split('"').next().unwrap())
+    {
         assert!(out.join(f).is_file(), "{f}");
     }
 
@@ -115,7 +140,12 @@ fn run_writes_figures_snapshots_and_a_report() {
     for r in &refs {
         assert!(out.join(r).is_file(), "report.html references missing {r}");
     }
-    for sym in ["p̄<sub>ss</sub>", "Ī<sub>t</sub><sup>ss</sup>", "t̂<sub>ss</sub>", "[foam]"] {
+    for sym in [
+        "p̄<sub>ss</sub>",
+        "Ī<sub>t</sub><sup>ss</sup>",
+        "t̂<sub>ss</sub>",
+        "[foam]",
+    ] {
         assert!(html.contains(sym), "report lacks {sym}");
     }
 }
@@ -134,7 +164,11 @@ fn free_target_run_draws_the_target_velocity() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in ["pressure", "impulse", "target_velocity"] {
-        assert_eq!(png_size(&out.join(format!("figures/{f}.png"))), (900, 600), "{f}");
+        assert_eq!(
+            png_size(&out.join(format!("figures/{f}.png"))),
+            (900, 600),
+            "{f}"
+        );
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     for r in viz::referenced_files(&html) {
@@ -170,7 +204,10 @@ fn export_lammps_writes_the_generated_state_exactly() {
     let dt = case::setup::time_step(&c).unwrap();
     for line in [
         "read_data column.data".to_string(),
-        format!("pair_style gran/hooke/history 7.3e6 {:e} {:e} 0.0 7e-1 0", c.ks, pair.gamma_n),
+        format!(
+            "pair_style gran/hooke/history 7.3e6 {:e} {:e} 0.0 7e-1 0",
+            c.ks, pair.gamma_n
+        ),
         format!("timestep {dt:e}"),
         format!("run {}", (c.end_time / dt).round()),
         "thermo_style custom step time atoms c_pys c_pxs ke".to_string(),
@@ -182,7 +219,11 @@ fn export_lammps_writes_the_generated_state_exactly() {
     // sandslug reads the exported case and state.
     let resolved = std::fs::read_to_string(dir.join("case.toml")).unwrap();
     assert!(resolved.contains("initial = \"column.data\""));
-    let o = bin().arg("check").arg(dir.join("case.toml")).output().unwrap();
+    let o = bin()
+        .arg("check")
+        .arg(dir.join("case.toml"))
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
     // Problem C: no side walls in the deck.
@@ -213,7 +254,11 @@ fn export_and_compare_lammps_refuse_what_they_cannot_do() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("fixed targets only"));
     assert!(!dir.exists());
     // A folder that was not exported.
-    let o = bin().arg("compare-lammps").arg(tmp.path()).output().unwrap();
+    let o = bin()
+        .arg("compare-lammps")
+        .arg(tmp.path())
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("has no in.sandslug"));
     // No `lmp` on the PATH.
@@ -234,5 +279,8 @@ fn export_and_compare_lammps_refuse_what_they_cannot_do() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("cannot run `lmp`") && err.contains("apt-get install -y lammps"), "{err}");
+    assert!(
+        err.contains("cannot run `lmp`") && err.contains("apt-get install -y lammps"),
+        "{err}"
+    );
 }
