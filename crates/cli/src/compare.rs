@@ -109,6 +109,7 @@ pub fn compare(
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
     let opts = RunOptions {
         foam_overlay: false,
+        ..RunOptions::default()
     };
     let mut runs = vec![];
     for (m, l) in &variants {

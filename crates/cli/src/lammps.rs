@@ -297,6 +297,7 @@ pub fn compare(dir: &Path, np: usize, threads: Option<usize>) -> Result<()> {
         &dir.join("sandslug"),
         &RunOptions {
             foam_overlay: false,
+            ..RunOptions::default()
         },
     )?;
     println!("== LAMMPS ({prog}, {np} rank(s)) ==");
