@@ -116,7 +116,8 @@ fn default_log(sweep: &Sweep, key: &str) -> bool {
 }
 
 /// The figures of a sweep: the declared ones, or defaults (Ī_t^ss, t̂_ss, p̄_ss, w/D against
-/// the first numeric axis, one curve per value of the next axis).
+/// the `target.mass_ratio` axis or else the first numeric axis, one curve per value of the
+/// first other axis).
 pub fn figure_specs(sweep: &Sweep, results: &[Option<Ordered>]) -> Vec<FigureSpec> {
     if !sweep.figures.is_empty() {
         return sweep.figures.clone();
@@ -126,7 +127,12 @@ pub fn figure_specs(sweep: &Sweep, results: &[Option<Ordered>]) -> Vec<FigureSpe
         .iter()
         .filter(|a| a.key != "model.kind" && a.values.iter().all(|v| value_number(v).is_some()))
         .collect();
-    let Some(x) = numeric.first() else {
+    // M̄ is the paper's usual abscissa; otherwise the first numeric axis.
+    let Some(x) = numeric
+        .iter()
+        .find(|a| a.key == "target.mass_ratio")
+        .or(numeric.first())
+    else {
         return vec![];
     };
     let curves = sweep

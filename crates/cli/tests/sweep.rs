@@ -1,0 +1,296 @@
+//! `sandslug sweep`: grid and zip expansion, key validation before any run, resume, and
+//! independence of `--jobs`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sandslug"))
+}
+
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/sweeps")
+}
+
+/// A tiny problem-B base (W = 20 D, H = 30 D, ~150 discs, a fraction of a second per point).
+const BASE: &str = r#"
+[case.column]
+normalised_velocity = 0.304
+width = 20
+height = 30
+
+[case.side_walls]
+friction = 0.0
+
+[case.run]
+end = "steady"
+end_t_hat = 2.5
+output_interval_t_bar = 2.0
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Output {
+    bin()
+        .arg("sweep")
+        .arg(file)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn text(o: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// (ran, reused) from the final line.
+fn counts(o: &Output) -> (usize, usize) {
+    let (out, err) = text(o);
+    assert!(o.status.success(), "sweep failed: {err}\n{out}");
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("sweep done:"))
+        .unwrap_or_else(|| panic!("no summary line in {out}"));
+    let num = |key: &str| -> usize {
+        let i = line.find(key).unwrap() + key.len();
+        line[i..]
+            .trim_start()
+            .split(|c: char| !c.is_ascii_digit())
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    (num("ran"), num("reused"))
+}
+
+/// Point lines of a dry run: the plan CSV after the first line.
+fn plan(o: &Output) -> Vec<String> {
+    let (out, err) = text(o);
+    assert!(o.status.success(), "dry run failed: {err}");
+    out.lines()
+        .skip(2)
+        .take_while(|l| !l.starts_with("about"))
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn grid_expands_row_major_with_the_last_axis_fastest() {
+    let o = bin()
+        .arg("sweep")
+        .arg(fixtures().join("small_b.toml"))
+        .arg("--dry-run")
+        .output()
+        .unwrap();
+    let rows = plan(&o);
+    let cells: Vec<String> = rows
+        .iter()
+        .map(|r| r.split(',').skip(2).collect::<Vec<_>>().join(" "))
+        .collect();
+    assert_eq!(
+        cells,
+        ["0.2 1", "0.2 4", "0.2 inf", "0.3 1", "0.3 4", "0.3 inf"]
+    );
+    assert!(rows[2].contains("002-relative_density=0.2_mass_ratio=inf"));
+}
+
+#[test]
+fn zip_pairs_the_lists_and_refuses_unequal_lengths() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = write(
+        tmp.path(),
+        "zip.toml",
+        &format!(
+            "mode = \"zip\"\n{BASE}\n[axes]\n\"column.width\" = [20, 30, 40]\n\"column.height\" = [40, 30, 20]\n"
+        ),
+    );
+    let o = bin()
+        .arg("sweep")
+        .arg(&f)
+        .arg("--dry-run")
+        .output()
+        .unwrap();
+    let cells: Vec<String> = plan(&o)
+        .iter()
+        .map(|r| r.split(',').skip(2).collect::<Vec<_>>().join(" "))
+        .collect();
+    assert_eq!(cells, ["20 40", "30 30", "40 20"]);
+
+    let f = write(
+        tmp.path(),
+        "bad_zip.toml",
+        &format!("mode = \"zip\"\n{BASE}\n[axes]\n\"column.width\" = [20, 30]\n\"column.height\" = [40, 30, 20]\n"),
+    );
+    let out = tmp.path().join("out_bad_zip");
+    let o = sweep(&f, &out, &[]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("equal length"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn an_unknown_or_invalid_axis_is_an_error_before_any_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The misspelled key is only reached at the second value of the first axis: the whole
+    // sweep is still validated before anything runs.
+    for (name, axes, needle) in [
+        (
+            "unknown",
+            "\"column.relative_densty\" = [0.2]\n\"target.mass_ratio\" = [1, 2]\n",
+            "relative_densty",
+        ),
+        ("unknown_table", "\"colum.width\" = [20]\n", "colum"),
+        (
+            "out_of_range",
+            "\"column.relative_density\" = [0.2, 0.7]\n\"target.mass_ratio\" = [1]\n",
+            "sweep point 1",
+        ),
+        (
+            "wrong_type",
+            "\"column.width\" = [20, \"wide\"]\n",
+            "sweep point 1",
+        ),
+        ("not_a_list", "\"column.width\" = 20\n", "must be a list"),
+        ("bad_key", "\"width\" = [20]\n", "table.key"),
+    ] {
+        let f = write(
+            tmp.path(),
+            &format!("{name}.toml"),
+            &format!("{BASE}\n[axes]\n{axes}"),
+        );
+        let out = tmp.path().join(format!("out_{name}"));
+        let o = sweep(&f, &out, &[]);
+        let (stdout, err) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}{stdout}");
+        assert!(
+            err.contains(needle),
+            "{name}: expected {needle:?} in {err:?}"
+        );
+        assert!(!out.exists(), "{name}: an output folder was made");
+        // A dry run says the same.
+        let d = bin()
+            .arg("sweep")
+            .arg(&f)
+            .arg("--dry-run")
+            .output()
+            .unwrap();
+        assert_eq!(d.status.code(), Some(2), "{name}");
+    }
+    // An unknown key of the sweep file itself.
+    let f = write(tmp.path(), "top.toml", &format!("axis = 1\n{BASE}"));
+    let o = sweep(&f, &tmp.path().join("out_top"), &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("unknown key `axis`"));
+}
+
+fn resume_file(dir: &Path) -> PathBuf {
+    write(
+        dir,
+        "resume.toml",
+        &format!(
+            "{BASE}\n[axes]\n\"column.relative_density\" = [0.2, 0.3]\n\"target.mass_ratio\" = [1, 4, inf]\n"
+        ),
+    )
+}
+
+#[test]
+fn a_resumed_sweep_runs_only_the_missing_points_and_writes_the_same_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = resume_file(tmp.path());
+    // Uninterrupted, two jobs of one thread.
+    let full = tmp.path().join("full");
+    assert_eq!(
+        counts(&sweep(&f, &full, &["--jobs", "2", "--threads", "2"])),
+        (6, 0)
+    );
+    let reference = std::fs::read_to_string(full.join("sweep.csv")).unwrap();
+    assert_eq!(reference.lines().count(), 7);
+    assert!(full.join("fits.csv").exists());
+    assert!(full
+        .join("figures/It_ss_over_I0_vs_mass_ratio.png")
+        .exists());
+
+    // Interrupted after 2 points (--limit), one job of one thread; the table then holds only
+    // the finished points.
+    let part = tmp.path().join("part");
+    assert_eq!(
+        counts(&sweep(&f, &part, &["--limit", "2", "--threads", "1"])),
+        (2, 0)
+    );
+    let partial = std::fs::read_to_string(part.join("sweep.csv")).unwrap();
+    assert_eq!(partial.lines().count(), 3);
+    // Resumed: only the 4 missing points run, and the table is byte-identical.
+    assert_eq!(counts(&sweep(&f, &part, &["--threads", "1"])), (4, 2));
+    assert_eq!(
+        std::fs::read_to_string(part.join("sweep.csv")).unwrap(),
+        reference
+    );
+
+    // A point whose summary is gone, and a leftover partial folder of a killed run: only that
+    // point runs again.
+    let points = part.join("points");
+    let victim = std::fs::read_dir(&points)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("003-"))
+        .unwrap();
+    std::fs::remove_file(victim.join("summary.json")).unwrap();
+    std::fs::create_dir_all(points.join(".partial-003-relative_density=0.3_mass_ratio=1")).unwrap();
+    assert_eq!(counts(&sweep(&f, &part, &[])), (1, 5));
+    assert_eq!(
+        std::fs::read_to_string(part.join("sweep.csv")).unwrap(),
+        reference
+    );
+    assert!(!points
+        .join(".partial-003-relative_density=0.3_mass_ratio=1")
+        .exists());
+
+    // Nothing left to do.
+    assert_eq!(counts(&sweep(&f, &part, &[])), (0, 6));
+
+    // A point whose case.toml differs from the point's case (the base changed) is redone.
+    let o = sweep(&f, &part, &["--set", "run.end_t_hat=2.4"]);
+    assert_eq!(counts(&o), (6, 0));
+}
+
+#[test]
+fn the_table_has_the_axes_then_every_summary_scalar_and_no_clock() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = write(
+        tmp.path(),
+        "one.toml",
+        &format!("{BASE}\n[axes]\n\"target.mass_ratio\" = [2]\n\"model.kind\" = [\"dem\", \"foam-analytic\"]\n"),
+    );
+    let out = tmp.path().join("o");
+    assert_eq!(counts(&sweep(&f, &out, &[])), (2, 0));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(
+        &header[..4],
+        ["index", "point", "target.mass_ratio", "model.kind"]
+    );
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("points/000-mass_ratio=2_kind=dem/summary.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    for (k, _) in summary.as_object().unwrap() {
+        let timing = k == "wall_seconds" || k == "particle_steps_per_second";
+        assert_eq!(header.contains(&k.as_str()), !timing, "{k}");
+    }
+    let timings = std::fs::read_to_string(out.join("timings.csv")).unwrap();
+    assert!(timings.starts_with("index,point,ran_now,wall_seconds"));
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows[0].contains(",dem,dem,") && rows[1].contains(",foam-analytic,foam-analytic,"));
+}
