@@ -200,6 +200,9 @@ pub struct RunFile {
     pub profile_times_t_bar: Vec<f64>,
     /// Neighbour skin in D.
     pub skin: f64,
+    /// Write `checkpoint.bin` every this much t̄ (default: every 5 minutes of wall time).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every_t_bar: Option<f64>,
     /// Times t̄ of particle snapshots (PNG, `.vtu`, LAMMPS dump); empty: none.
     pub snapshot_times_t_bar: Vec<f64>,
 }
@@ -215,6 +218,7 @@ impl Default for RunFile {
             steady_window_t_bar: [2000.0, 4000.0],
             profile_times_t_bar: vec![],
             skin: 0.5,
+            checkpoint_every_t_bar: None,
             snapshot_times_t_bar: vec![],
         }
     }
@@ -588,8 +592,14 @@ impl CaseFile {
         if !(r.skin.is_finite() && r.skin > 0.0 && r.skin <= 2.0) {
             return Err(bad("run.skin", r.skin, "must be in (0, 2] diameters"));
         }
+        if let Some(ce) = r.checkpoint_every_t_bar {
+            if !(ce.is_finite() && ce > 0.0) {
+                return Err(bad("run.checkpoint_every_t_bar", ce, "must be a positive t̄ interval"));
+            }
+        }
         let end_t_bar = end_time / t_unit;
-        let mut profile_times = vec![];
+        // In t̄, recorded as given (the defaults to ten significant digits).
+        let mut profile_t_bar = vec![];
         for &tp in &r.profile_times_t_bar {
             if !(tp.is_finite() && tp >= 0.0 && tp <= end_t_bar * (1.0 + 1e-12)) {
                 return Err(bad(
@@ -598,12 +608,24 @@ impl CaseFile {
                     &format!("each time must lie in [0, {end_t_bar}] (the run's end in t̄)"),
                 ));
             }
-            profile_times.push(tp * t_unit);
+            profile_t_bar.push(tp);
         }
-        if profile_times.is_empty() {
-            profile_times = (1..=10).map(|k| end_time * k as f64 / 10.0).collect();
+        if profile_t_bar.is_empty() {
+            // k/10 of the end (the last one exactly the end).
+            profile_t_bar = (1..=10)
+                .map(|k| {
+                    let tb = end_t_bar * k as f64 / 10.0;
+                    if k == 10 {
+                        end_t_bar
+                    } else {
+                        format!("{tb:.9e}").parse::<f64>().unwrap_or(tb)
+                    }
+                })
+                .collect();
         }
-        let mut snapshot_times = vec![];
+        let profile_times: Vec<f64> = profile_t_bar.iter().map(|t| t * t_unit).collect();
+        // Kept in t̄ as given (sorted, repeats dropped), so case.toml records them unchanged.
+        let mut snap_t_bar = vec![];
         for &ts in &r.snapshot_times_t_bar {
             if !(ts.is_finite() && ts >= 0.0 && ts <= end_t_bar * (1.0 + 1e-12)) {
                 return Err(bad(
@@ -612,10 +634,11 @@ impl CaseFile {
                     &format!("each time must lie in [0, {end_t_bar}] (the run's end in t̄)"),
                 ));
             }
-            snapshot_times.push(ts * t_unit);
+            snap_t_bar.push(ts);
         }
-        snapshot_times.sort_by(f64::total_cmp);
-        snapshot_times.dedup();
+        snap_t_bar.sort_by(f64::total_cmp);
+        snap_t_bar.dedup();
+        let snapshot_times: Vec<f64> = snap_t_bar.iter().map(|t| t * t_unit).collect();
         let fm = &f.foam;
         if !(fm.rho_max.is_finite() && fm.rho_max > rel && fm.rho_max <= 1.0) {
             return Err(bad(
@@ -649,8 +672,8 @@ impl CaseFile {
         if let Height::Finite(h) = height {
             f.run.end_t_hat = Some(end_time * v0 / h);
         }
-        f.run.profile_times_t_bar = profile_times.iter().map(|t| t / t_unit).collect();
-        f.run.snapshot_times_t_bar = snapshot_times.iter().map(|t| t / t_unit).collect();
+        f.run.profile_times_t_bar = profile_t_bar;
+        f.run.snapshot_times_t_bar = snap_t_bar;
         let sides = f.column.sides;
         Ok(Case {
             diameter: d,

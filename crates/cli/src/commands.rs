@@ -1,5 +1,6 @@
 //! The subcommands.
 
+use crate::checkpoints;
 use crate::config::{initial_positions, load_case, InputError, Loaded};
 use crate::figures::{self, Curve};
 use crate::output::{profiles_csv, timeseries_csv, write_atomic};
@@ -37,11 +38,16 @@ pub struct RunOptions {
     /// Draw the foam FE curve beside a DEM run's results when it is cheap (at most
     /// [`OVERLAY_MAX_WORK`] element-steps).
     pub foam_overlay: bool,
+    /// Continue from the output folder's checkpoint.
+    pub resume: bool,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { foam_overlay: true }
+        RunOptions {
+            foam_overlay: true,
+            resume: false,
+        }
     }
 }
 
@@ -67,6 +73,7 @@ pub fn run(
     threads: Option<usize>,
     frames: Option<usize>,
     no_foam: bool,
+    resume: bool,
 ) -> Result<()> {
     set_threads(threads)?;
     let mut loaded = load_case(path, sets)?;
@@ -82,6 +89,7 @@ pub fn run(
     });
     let opts = RunOptions {
         foam_overlay: !no_foam,
+        resume,
     };
     execute_with(&loaded, &out, &opts).map(|_| ())
 }
@@ -105,10 +113,12 @@ pub fn add_frames(loaded: &mut Loaded, n: usize) -> Result<(), InputError> {
     let end = c.end_time / c.t_bar_unit();
     let mut file = c.file.clone();
     for k in 0..n {
-        let t = if n == 1 {
+        // Ten significant digits: the end in t̄ often carries round-off (t̂ H/D).
+        let t = if n == 1 || k + 1 == n {
             end
         } else {
-            (end * k as f64 / (n - 1) as f64).min(end)
+            let t = end * k as f64 / (n - 1) as f64;
+            format!("{t:.9e}").parse::<f64>().unwrap_or(t).min(end)
         };
         file.run.snapshot_times_t_bar.push(t);
     }
@@ -164,15 +174,46 @@ fn execute_dem(loaded: &Loaded, out: &Path, opts: &RunOptions) -> Result<RunOutp
     );
     let start = Instant::now();
     let chunk = run.steps_per_output().clamp(1, 1000);
-    let mut snaps = SnapshotFiles::default();
+    let case_toml = toml::to_string(&run.case.file)?;
+    let mut snaps = if opts.resume {
+        let s = checkpoints::resume(out, &mut run, &case_toml)?;
+        println!(
+            "resuming from {} at t̄ = {:.1} (step {})",
+            checkpoints::path(out).display(),
+            run.world.time / run.case.t_bar_unit(),
+            run.world.step
+        );
+        s
+    } else {
+        SnapshotFiles::default()
+    };
     let mut snap_seconds = 0.0;
     for s in std::mem::take(&mut run.snapshots) {
         let t0 = Instant::now();
         snaps.write(out, &run.case, &s)?;
         snap_seconds += t0.elapsed().as_secs_f64();
     }
+    let stop = checkpoints::interrupt_flag();
+    let every = run
+        .case
+        .file
+        .run
+        .checkpoint_every_t_bar
+        .map(|t| t * run.case.t_bar_unit());
+    let mut next_ckpt_t = every.map(|e| run.world.time + e);
+    let mut last_ckpt_wall = Instant::now();
     loop {
-        let done = run.advance(chunk).with_context(|| "the run stopped")?;
+        let done = match run.advance(chunk) {
+            Ok(d) => d,
+            Err(e) => {
+                // A guard stopped the run: keep its state for inspection.
+                let _ = checkpoints::save(out, &run, &case_toml, &snaps);
+                return Err(anyhow::Error::new(e).context(format!(
+                    "the run stopped (its state is in {})",
+                    checkpoints::path(out).display()
+                )));
+            }
+        };
         for s in std::mem::take(&mut run.snapshots) {
             let t0 = Instant::now();
             snaps.write(out, &run.case, &s)?;
@@ -183,7 +224,35 @@ fn execute_dem(loaded: &Loaded, out: &Path, opts: &RunOptions) -> Result<RunOutp
         if done {
             break;
         }
+        if checkpoints::interrupted(&stop) {
+            checkpoints::save(out, &run, &case_toml, &snaps)?;
+            bar.finish_and_clear();
+            return Err(crate::Interrupted {
+                message: format!(
+                    "interrupted at t̄ = {:.1} (step {}); the state is in {}. Resume with the same case and options plus --resume",
+                    run.world.time / run.case.t_bar_unit(),
+                    run.world.step,
+                    checkpoints::path(out).display()
+                ),
+            }
+            .into());
+        }
+        let due = match (every, next_ckpt_t) {
+            (Some(e), Some(t)) if run.world.time >= t => {
+                next_ckpt_t = Some(t + e);
+                true
+            }
+            (None, _) => {
+                last_ckpt_wall.elapsed().as_secs_f64() >= checkpoints::DEFAULT_WALL_INTERVAL
+            }
+            _ => false,
+        };
+        if due {
+            checkpoints::save(out, &run, &case_toml, &snaps)?;
+            last_ckpt_wall = Instant::now();
+        }
     }
+    let _ = std::fs::remove_file(checkpoints::path(out));
     // Snapshot files are written during the run; their time is not the engine's.
     let wall = (start.elapsed().as_secs_f64() - snap_seconds).max(0.0);
     bar.finish_and_clear();
@@ -291,7 +360,10 @@ fn write_outputs(
         model: c.model,
         rows,
     };
-    let figs = figures::run_figures(c, main, others, profiles)?;
+    let mut figs = figures::run_figures(c, main, others, profiles)?;
+    if let Some(s) = snaps {
+        figs.extend(crate::snapshots::strip(out, s)?);
+    }
     std::fs::create_dir_all(out.join("figures"))
         .with_context(|| format!("cannot create {}", out.join("figures").display()))?;
     for f in &figs {

@@ -51,6 +51,12 @@ pub enum InputError {
         /// Why, and how to install it.
         message: String,
     },
+    /// `--resume` cannot continue (no or damaged checkpoint, or a changed case).
+    #[error("--resume: {message}")]
+    Resume {
+        /// What is wrong and what to do.
+        message: String,
+    },
     /// The initial-state file.
     #[error("column.initial = {path}: {message}")]
     Initial {

@@ -1,5 +1,6 @@
 //! `sandslug`: sand columns striking rigid targets.
 
+mod checkpoints;
 mod commands;
 mod compare;
 mod config;
@@ -61,6 +62,9 @@ enum Command {
         /// Leave the foam FE curve out of a DEM run's figures.
         #[arg(long)]
         no_foam: bool,
+        /// Continue from DIR/checkpoint.bin (same case and --set values) to the same results.
+        #[arg(long)]
+        resume: bool,
     },
     /// Run DEM and both foam models on one case and compare them (compare.csv, compare.png).
     Compare {
@@ -164,6 +168,14 @@ enum Command {
     },
 }
 
+/// A run stopped by SIGINT or SIGTERM after writing its checkpoint (exit code 130).
+#[derive(Debug, thiserror::Error)]
+#[error("{message}")]
+pub struct Interrupted {
+    /// What happened and how to resume.
+    pub message: String,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let res = match cli.command {
@@ -174,7 +186,8 @@ fn main() -> ExitCode {
             threads,
             frames,
             no_foam,
-        } => commands::run(&case, out, &sets, threads, frames, no_foam),
+            resume,
+        } => commands::run(&case, out, &sets, threads, frames, no_foam, resume),
         Command::Compare {
             case,
             out,
@@ -215,6 +228,10 @@ fn main() -> ExitCode {
             if let Some(ie) = e.downcast_ref::<config::InputError>() {
                 eprintln!("error: {ie}");
                 return ExitCode::from(2);
+            }
+            if let Some(i) = e.downcast_ref::<Interrupted>() {
+                eprintln!("{i}");
+                return ExitCode::from(130);
             }
             eprintln!("error: {e:#}");
             ExitCode::from(1)

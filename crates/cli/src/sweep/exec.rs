@@ -103,7 +103,9 @@ fn run_point(dir: &Path, p: &Point) -> Result<Ordered> {
     let pd = points_dir(dir);
     let final_dir = pd.join(&p.dir_name);
     let partial = pd.join(format!(".partial-{}", p.dir_name));
-    if partial.exists() {
+    // An interrupted point continues from its checkpoint; anything else half-done starts afresh.
+    let resume = crate::checkpoints::path(&partial).exists();
+    if partial.exists() && !resume {
         std::fs::remove_dir_all(&partial)
             .with_context(|| format!("cannot remove {}", partial.display()))?;
     }
@@ -111,6 +113,7 @@ fn run_point(dir: &Path, p: &Point) -> Result<Ordered> {
     // models as points of their own when it wants them.
     let opts = crate::commands::RunOptions {
         foam_overlay: false,
+        resume,
     };
     crate::commands::execute_with(&p.loaded, &partial, &opts)?;
     if final_dir.exists() {
