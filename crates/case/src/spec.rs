@@ -594,7 +594,11 @@ impl CaseFile {
         }
         if let Some(ce) = r.checkpoint_every_t_bar {
             if !(ce.is_finite() && ce > 0.0) {
-                return Err(bad("run.checkpoint_every_t_bar", ce, "must be a positive t̄ interval"));
+                return Err(bad(
+                    "run.checkpoint_every_t_bar",
+                    ce,
+                    "must be a positive t̄ interval",
+                ));
             }
         }
         let end_t_bar = end_time / t_unit;

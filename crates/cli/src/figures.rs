@@ -182,7 +182,16 @@ pub fn pressure_figure(c: &Case, curves: &[Curve]) -> Result<FigureFile> {
         c,
     );
     let eq15 = case::run::eq15_p_bar(c);
-    let t_end = c.end_time / c.t_bar_unit();
+    // The longest record (a run may end at steady state before the end time).
+    let t_end = curves
+        .iter()
+        .filter_map(|cv| cv.rows.last().map(|r| r.t_bar))
+        .fold(0.0, f64::max);
+    let t_end = if t_end > 0.0 {
+        t_end
+    } else {
+        c.end_time / c.t_bar_unit()
+    };
     for cv in curves {
         if cv.model == ModelKind::FoamAnalytic && c.target == TargetSpec::Fixed {
             continue; // drawn as the Eq. (15) line below
@@ -308,6 +317,18 @@ pub fn profiles_figure(c: &Case, profiles: &[Profile]) -> Result<Option<FigureFi
         );
     }
     f.y_range = Some((lo.max(-3.0), hi.min(3.0)));
+    if c.height == Height::SemiInfinite {
+        // As the snapshots: three heights of the final compacted zone plus 50 D; above it the
+        // sand is undisturbed.
+        let top = 3.0 * c.rel_density / 0.9 * c.v0 * c.end_time / c.diameter + 50.0;
+        let lo = profiles
+            .iter()
+            .filter_map(|p| p.strips.first().map(|s| s.x2_over_d))
+            .fold(0.0, f64::min);
+        if top < c.simulated_height() / c.diameter {
+            f.x_range = Some((lo.min(0.0), top));
+        }
+    }
     Ok(Some(FigureFile {
         file: "figures/profiles.png".into(),
         caption: "Mean v₂ of the discs in 0.5 D strips against the strip mid-point x₂, at the \

@@ -5,12 +5,21 @@ use case::spec::{Case, Height};
 use case::Summary;
 use viz::{FigureRef, Report, SummaryRow};
 
-/// Most snapshot pictures shown in a report (the rest are in `snapshots/`).
-const MAX_REPORT_SNAPSHOTS: usize = 8;
-
 fn opt(v: Option<f64>, digits: usize) -> String {
-    v.map(|x| format!("{x:.digits$}"))
-        .unwrap_or_else(|| "—".into())
+    v.map(|x| num(x, digits)).unwrap_or_else(|| "—".into())
+}
+
+/// `x` to `digits` decimals, without a sign on a value that rounds to zero.
+fn num(x: f64, digits: usize) -> String {
+    let s = format!("{x:.digits$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
 }
 
 fn row(symbol: &str, description: &str, value: String, unit: &str) -> SummaryRow {
@@ -74,13 +83,13 @@ pub fn summary_rows(c: &Case, s: &Summary) -> Vec<SummaryRow> {
         rows.extend([
             row(
                 "Ī_t^ss",
-                "momentum transferred to the target, I_t^ss/I₀",
+                "momentum transferred to the target at steady state, over I₀",
                 opt(s.It_ss_over_I0, 4),
                 "–",
             ),
             row(
                 "t̂_ss",
-                "time to steady state, t_ss v₀/H (I_t within 1% of its final value)",
+                "time to steady state (target momentum within 1% of its final value), t v₀/H",
                 opt(s.t_hat_ss, 4),
                 "–",
             ),
@@ -92,13 +101,13 @@ pub fn summary_rows(c: &Case, s: &Summary) -> Vec<SummaryRow> {
             ),
             row(
                 "Ī_b^ss",
-                "bounced-back sand, Ī_t^ss + Ī_R^ss − 1",
+                "momentum of the bounced-back sand over I₀ (transferred + still incoming − 1)",
                 opt(s.Ib_ss_over_I0, 4),
                 "–",
             ),
             row(
                 "I₀",
-                "initial areal momentum M_s v₀",
+                "initial areal momentum of the column, Mₛ v₀",
                 opt(s.I0, 4),
                 "N·s/m²",
             ),
@@ -107,17 +116,12 @@ pub fn summary_rows(c: &Case, s: &Summary) -> Vec<SummaryRow> {
     }
     if s.Mt.is_some() {
         rows.extend([
-            row(
-                "M̄",
-                "mass ratio M_t/M_s (Eq. 19b)",
-                opt(s.mass_ratio, 4),
-                "–",
-            ),
+            row("M̄", "mass ratio Mₜ/Mₛ (Eq. 19b)", opt(s.mass_ratio, 4), "–"),
             row("M_t", "areal mass of the target", opt(s.Mt, 4), "kg/m²"),
             row(
-                "v_t/v₀",
+                "vₜ/v₀",
                 "final target velocity over v₀",
-                format!("{:.4}", s.target_final_velocity_over_v0),
+                num(s.target_final_velocity_over_v0, 4),
                 "–",
             ),
         ]);
@@ -137,8 +141,8 @@ pub fn summary_rows(c: &Case, s: &Summary) -> Vec<SummaryRow> {
     rows
 }
 
-/// The report page. `figures` are (file, caption) relative to the run folder; `snapshots`
-/// (t̄, file) likewise.
+/// The report page. `figures` are (file, caption) relative to the run folder (the snapshot
+/// strip among them); `snapshots` lists the (t̄, file) of every snapshot taken.
 pub fn report(
     c: &Case,
     s: &Summary,
@@ -147,33 +151,21 @@ pub fn report(
     snapshots: &[(f64, String)],
     case_text: &str,
 ) -> String {
-    let mut figs: Vec<FigureRef> = figures
+    let figs: Vec<FigureRef> = figures
         .iter()
         .map(|(file, caption)| FigureRef {
             file: file.clone(),
             caption: caption.clone(),
         })
         .collect();
-    let n = snapshots.len();
-    let pick: Vec<usize> = if n <= MAX_REPORT_SNAPSHOTS {
-        (0..n).collect()
-    } else {
-        (0..MAX_REPORT_SNAPSHOTS)
-            .map(|k| k * (n - 1) / (MAX_REPORT_SNAPSHOTS - 1))
-            .collect()
-    };
-    for k in pick {
-        let (t_bar, file) = &snapshots[k];
-        figs.push(FigureRef {
-            file: file.clone(),
-            caption: format!("Particles at t̄ = {t_bar:.1}, coloured by |v₂|/v₀."),
-        });
-    }
     let mut notes = vec![caption.to_string()];
-    if n > MAX_REPORT_SNAPSHOTS {
+    if !snapshots.is_empty() {
+        let times: Vec<String> = snapshots.iter().map(|(t, _)| format!("{t:.1}")).collect();
         notes.push(format!(
-            "{MAX_REPORT_SNAPSHOTS} of {n} snapshots are shown; all are in snapshots/ \
-             (PNG, .vtu listed by snapshots.pvd, LAMMPS dumps)."
+            "{} particle snapshots at t̄ = {}: snapshots/ (PNG, .vtu listed by snapshots.pvd, \
+             target .vtp listed by target.pvd, LAMMPS dumps).",
+            snapshots.len(),
+            times.join(", ")
         ));
     }
     viz::report_html(&Report {

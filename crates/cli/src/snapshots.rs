@@ -39,16 +39,18 @@ fn x_extent(c: &Case, s: &ParticleSnapshot) -> (f64, f64) {
     (lo, hi)
 }
 
-/// The x2 extent: from below the target to the top of the initial column (the same for every
-/// snapshot unless rebounding sand rises above it). A semi-infinite column is cut at three
-/// times the height of the compacted zone at the end (ρ̄/ρ̄_max · v0 t_end) plus 50 D: above it
-/// the sand is undisturbed. Returns the extent and whether it was cut.
+/// The x2 extent: from below the target to the height of the initial column above the target
+/// (a frame of fixed size that follows a free target, unless rebounding sand rises above it). A
+/// semi-infinite column is cut at three times the height of the compacted zone at the end
+/// (ρ̄/ρ̄_max · v0 t_end) plus 50 D: above it the sand is undisturbed. Returns the extent and
+/// whether it was cut.
 fn y_extent(c: &Case, s: &ParticleSnapshot) -> ((f64, f64), bool) {
     let d = c.diameter;
-    let mut top = c.simulated_height();
+    let base = s.target_y.min(0.0);
+    let mut top = base + c.simulated_height();
     let mut cut = false;
     if c.height == Height::SemiInfinite {
-        let shown = 3.0 * c.rel_density / 0.9 * c.v0 * c.end_time + 50.0 * d;
+        let shown = base + 3.0 * c.rel_density / 0.9 * c.v0 * c.end_time + 50.0 * d;
         if shown < top {
             top = shown;
             cut = true;
@@ -59,7 +61,7 @@ fn y_extent(c: &Case, s: &ParticleSnapshot) -> ((f64, f64), bool) {
             .copied()
             .filter(|&y| !cut || y <= top)
             .fold(top, f64::max);
-    ((s.target_y.min(0.0) - 3.0 * d, top + d), cut)
+    ((base - 3.0 * d, top + d), cut)
 }
 
 impl SnapshotFiles {
@@ -80,7 +82,7 @@ impl SnapshotFiles {
                 "t̄ = {:.1} (step {}); x₂ ≤ {:.0} D shown",
                 s.t_bar,
                 s.step,
-                y1 / d
+                (y1 - d) / d
             )
         } else {
             format!("t̄ = {:.1}  (step {})", s.t_bar, s.step)
@@ -155,4 +157,67 @@ impl SnapshotFiles {
         write_atomic(&out.join("target.pvd"), &viz::pvd_bytes(&self.vtp)?)?;
         Ok(vec!["snapshots.pvd".into(), "target.pvd".into()])
     }
+}
+
+/// Most snapshots in the report's strip.
+const STRIP_MAX: usize = 6;
+/// Height of a snapshot in the strip [px].
+const STRIP_HEIGHT_PX: u32 = 900;
+
+/// `figures/snapshots.png`: up to six snapshots (evenly chosen) side by side, each scaled to
+/// 900 px high, like the paper's Fig. 6; `None` without snapshots.
+pub fn strip(out: &Path, snaps: &SnapshotFiles) -> Result<Option<crate::figures::FigureFile>> {
+    let n = snaps.png.len();
+    if n == 0 {
+        return Ok(None);
+    }
+    let pick: Vec<usize> = if n <= STRIP_MAX {
+        (0..n).collect()
+    } else {
+        (0..STRIP_MAX)
+            .map(|k| k * (n - 1) / (STRIP_MAX - 1))
+            .collect()
+    };
+    let mut tiles = vec![];
+    for &k in &pick {
+        let path = out.join(&snaps.png[k].1);
+        let img = image::load_from_memory(&std::fs::read(&path)?)
+            .map_err(|e| anyhow::anyhow!("cannot read back {}: {e}", path.display()))?
+            .to_rgb8();
+        let (w, h) = img.dimensions();
+        let h2 = STRIP_HEIGHT_PX.min(h);
+        let w2 = ((w as f64 * h2 as f64 / h as f64).round() as u32).max(1);
+        tiles.push(image::imageops::resize(
+            &img,
+            w2,
+            h2,
+            image::imageops::FilterType::Triangle,
+        ));
+    }
+    let gap = 12;
+    let width: u32 = tiles.iter().map(|t| t.width()).sum::<u32>() + gap * (tiles.len() as u32 - 1);
+    let height = tiles.iter().map(|t| t.height()).max().unwrap_or(1);
+    let mut canvas = image::RgbImage::from_pixel(width, height, image::Rgb([255, 255, 255]));
+    let mut x = 0;
+    for t in &tiles {
+        image::imageops::replace(&mut canvas, t, x as i64, 0);
+        x += t.width() + gap;
+    }
+    let mut png = std::io::Cursor::new(Vec::new());
+    image::DynamicImage::ImageRgb8(canvas)
+        .write_to(&mut png, image::ImageFormat::Png)
+        .map_err(|e| anyhow::anyhow!("cannot encode the snapshot strip: {e}"))?;
+    let times: Vec<String> = pick
+        .iter()
+        .map(|&k| format!("{:.1}", snaps.png[k].0))
+        .collect();
+    Ok(Some(crate::figures::FigureFile {
+        file: "figures/snapshots.png".into(),
+        caption: format!(
+            "Particles coloured by |v₂|/v₀ at t̄ = {} (cf. Fig. 6); full-size pictures, ParaView files \
+             (snapshots.pvd) and LAMMPS dumps of all {n} snapshots are in snapshots/.",
+            times.join(", ")
+        ),
+        png: png.into_inner(),
+    }))
 }
