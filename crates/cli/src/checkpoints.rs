@@ -101,8 +101,7 @@ pub fn resume(out: &Path, run: &mut Run, case_toml: &str) -> Result<SnapshotFile
         path: p.display().to_string(),
         message: format!("cannot resume: {e}; run without --resume to start afresh"),
     })?;
-    let parsed: Parsed =
-        checkpoint::parse(&bytes).map_err(|e| crate::config::InputError::Case(e))?;
+    let parsed: Parsed = checkpoint::parse(&bytes).map_err(crate::config::InputError::Case)?;
     if parsed.case_toml != case_toml {
         let keys = changed_keys(parsed.case_toml, case_toml);
         return Err(crate::config::InputError::Resume {
