@@ -137,7 +137,10 @@ fn run_writes_figures_snapshots_and_a_report() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     let refs = viz::referenced_files(&html);
     assert!(refs.len() >= 4, "{refs:?}");
-    assert!(refs.contains(&"figures/snapshots.png".to_string()), "{refs:?}");
+    assert!(
+        refs.contains(&"figures/snapshots.png".to_string()),
+        "{refs:?}"
+    );
     assert_eq!(png_size(&out.join("figures/snapshots.png")).1, 900);
     for r in &refs {
         assert!(out.join(r).is_file(), "report.html references missing {r}");
