@@ -165,6 +165,9 @@ enum Command {
         /// Worker threads in all (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Validate every run of the figure(s) and print their number and cost; run nothing.
+        #[arg(long)]
+        dry_run: bool,
     },
 }
 
@@ -220,7 +223,8 @@ fn main() -> ExitCode {
             out,
             jobs,
             threads,
-        } => paper::command(&fig, &scale, out, jobs, threads),
+            dry_run,
+        } => paper::command(&fig, &scale, out, jobs, threads, dry_run),
     };
     match res {
         Ok(()) => ExitCode::SUCCESS,

@@ -92,6 +92,26 @@ fn fig16_at_tiny_scale_runs_draws_and_judges_its_claims() {
 }
 
 #[test]
+fn every_run_of_every_figure_validates_at_each_scale() {
+    for scale in ["tiny", "quick", "paper"] {
+        let o = bin()
+            .args(["paper", "all", "--dry-run", "--scale", scale])
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "{scale}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        for fig in ["5b", "7", "9a", "13", "14a", "16", "17a", "19b"] {
+            assert!(stdout.contains(&format!("| {fig} |")), "{scale}: {stdout}");
+        }
+        assert!(stdout.contains("in all:"), "{stdout}");
+    }
+}
+
+#[test]
 fn unknown_figures_and_scales_are_input_errors() {
     let o = bin().args(["paper", "12"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2));

@@ -105,6 +105,29 @@ fn asymptote(label: impl Into<String>, y: f64, x0: f64, x1: f64, i: usize) -> Se
     }
 }
 
+/// The built-in sweeps a figure uses (what `figure` asks `Ctx::runs` for).
+pub fn sweeps_of(id: &str, z: &super::Sizes) -> Vec<String> {
+    let v: Vec<&str> = match id {
+        "5b" => vec!["A_5b"],
+        "7" | "8a" => vec!["A_e"],
+        "8b" | "9a" => vec!["A_rho"],
+        "8c" => vec!["A_v"],
+        "9b" => vec!["A_e", "A_mu", "A_rho"],
+        "13" | "14a" | "15" | "16" => vec!["B_M"],
+        "14b" => vec!["B_fixed"],
+        "17a" => vec!["B_v", "B_props"],
+        "17b" => vec!["B_v"],
+        "19a" => return vec![format!("C_open_mu{}", z.c_mu[0]), "C_walls".into()],
+        "19b" => {
+            let mut r: Vec<String> = z.c_mu.iter().map(|m| format!("C_open_mu{m}")).collect();
+            r.push("C_walls".into());
+            return r;
+        }
+        _ => vec![],
+    };
+    v.into_iter().map(str::to_string).collect()
+}
+
 /// Dispatch.
 pub fn figure(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
     match id {
@@ -195,7 +218,7 @@ fn fig_5b(ctx: &mut Ctx) -> Result<FigOut> {
             format!("{} vs p̄_ss {}", g(early), g(p_ss)),
             "p̄ decreases through an initial transient",
             "early mean > p̄_ss",
-            (fin(early) && fin(p_ss)).then(|| early > p_ss),
+            (fin(early) && fin(p_ss)).then_some(early > p_ss),
         ),
         Claim::new(
             "P1",
@@ -214,7 +237,7 @@ fn fig_5b(ctx: &mut Ctx) -> Result<FigOut> {
             format!("peak {} vs p̄_ss {}", g(fe_peak), g(fe_ss)),
             "an initial peak followed by a transient",
             "peak ≥ 1.2 × p̄_ss",
-            (fin(fe_peak) && fin(fe_ss)).then(|| fe_peak >= 1.2 * fe_ss),
+            (fin(fe_peak) && fin(fe_ss)).then_some(fe_peak >= 1.2 * fe_ss),
         ),
         Claim::new(
             "P13",
@@ -301,10 +324,16 @@ fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
         );
         f.legend = LegendPosition::LowerRight;
         let profs = profiles_at(&rec, &z.fig7_times)?;
-        let mut xmax: f64 = 0.0;
+        // Show up to 1.5× the highest position where the sand has been slowed (⟨v2⟩/v0 > −0.85).
+        let mut front: f64 = 0.0;
         for (i, (t, strips)) in profs.iter().enumerate() {
             let pts: Vec<(f64, f64)> = strips.iter().map(|s| (s.x2_over_d, s.v2_over_v0)).collect();
-            xmax = xmax.max(pts.iter().map(|p| p.0).fold(0.0, f64::max));
+            front = front.max(
+                pts.iter()
+                    .filter(|p| p.1 > -0.85)
+                    .map(|p| p.0)
+                    .fold(0.0, f64::max),
+            );
             f.series.push(line(format!("t̄ = {}", g(*t)), pts, i, 2));
         }
         let all_t: Vec<f64> = z
@@ -318,7 +347,7 @@ fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
             .filter_map(|(_, s)| shock_width(s))
             .collect();
         widths.push((e, rec.num("shock_width_over_D"), ws));
-        let xm = (xmax * 0.6).max(10.0);
+        let xm = (front * 1.5).max(10.0);
         f.x_range = Some((0.0, xm));
         for (lvl, k) in [(-0.85, 6), (-0.15, 7)] {
             f.series
@@ -342,7 +371,7 @@ fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
             format!("w = {} D vs {} D", g(w_hi), g(w_lo)),
             "w is greater for e = 0.99 than for e = 0.5",
             "w(0.99) > w(0.5)",
-            (w_hi.is_finite() && w_lo.is_finite()).then(|| w_hi > w_lo),
+            (w_hi.is_finite() && w_lo.is_finite()).then_some(w_hi > w_lo),
         ),
         Claim::new(
             "P4",
@@ -350,7 +379,7 @@ fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
             format!("{} D", g(w_lo)),
             "on the order of a particle diameter for e ≤ 0.5",
             "w ≤ 2 D",
-            w_lo.is_finite().then(|| w_lo <= 2.0),
+            w_lo.is_finite().then_some(w_lo <= 2.0),
         ),
         Claim::new(
             "P4",
@@ -358,7 +387,7 @@ fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
             format!("e = 0.99: {}, e = {e_lo}: {}", g(s_hi), g(s_lo)),
             "the width remains approximately constant",
             "ratio ≤ 1.5 for both",
-            (s_hi.is_finite() && s_lo.is_finite()).then(|| s_hi <= 1.5 && s_lo <= 1.5),
+            (s_hi.is_finite() && s_lo.is_finite()).then_some(s_hi <= 1.5 && s_lo <= 1.5),
         ),
     ];
     Ok(FigOut {
@@ -427,7 +456,7 @@ fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             } else {
                 "ρ_s ≤ −0.8"
             },
-            rho.is_finite().then(|| rho * trend >= 0.8),
+            rho.is_finite().then_some(rho * trend >= 0.8),
         ),
         Claim::new(
             "P4",
@@ -435,7 +464,7 @@ fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             format!("{} D", g(wmax)),
             "at most ≈ 10 D",
             "≤ 12 D",
-            wmax.is_finite().then(|| wmax <= 12.0),
+            wmax.is_finite().then_some(wmax <= 12.0),
         ),
     ];
     if id == "8a" {
@@ -447,7 +476,7 @@ fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             format!("{} D", g(m)),
             "≈ 1 D for e ≤ 0.5",
             "≤ 2 D",
-            m.is_finite().then(|| m <= 2.0),
+            m.is_finite().then_some(m <= 2.0),
         ));
     }
     Ok(FigOut {
@@ -530,7 +559,7 @@ fn fig_9a(ctx: &mut Ctx) -> Result<FigOut> {
         "slope < 0 at both v̄0",
         all(&slopes
             .iter()
-            .map(|(_, s)| s.is_finite().then(|| *s < 0.0))
+            .map(|(_, s)| s.is_finite().then_some(*s < 0.0))
             .collect::<Vec<_>>()),
     ));
     claims.push(Claim::new(
@@ -623,7 +652,7 @@ fn fig_9b(ctx: &mut Ctx) -> Result<FigOut> {
             format!("{} ({} to {})", pct(spread), g(mn), g(mx)),
             "e has a negligible effect",
             "≤ 5%",
-            spread.is_finite().then(|| spread <= 0.05),
+            spread.is_finite().then_some(spread <= 0.05),
         ));
     }
     f.y_range = Some((0.6, 1.2));
@@ -642,7 +671,7 @@ fn fig_9b(ctx: &mut Ctx) -> Result<FigOut> {
         format!("{} ({} to {})", pct(spread), g(mn), g(mx)),
         "similarly negligible (not shown)",
         "≤ 5%",
-        spread.is_finite().then(|| spread <= 0.05),
+        spread.is_finite().then_some(spread <= 0.05),
     ));
     let mut files = vec![ctx.png("9b", "fig9b.png", &f)?];
     let mut fm = fig(
@@ -768,14 +797,14 @@ fn fig_13(ctx: &mut Ctx) -> Result<FigOut> {
     claims.push(Claim::new(
         "P5",
         "fixed target: mean p̄ over 0.3 < t̂ ≤ 0.6 over mean over 0 < t̂ ≤ 0.15 (DEM)",
-        format!("{}", g(fixed)),
+        g(fixed).to_string(),
         "remains approximately constant",
         "ratio within ±15% of 1",
         fixed.is_finite().then(|| (fixed - 1.0).abs() <= 0.15),
     ));
     let free: Vec<Option<bool>> = ratios[..ratios.len() - 1]
         .iter()
-        .map(|(_, q)| (q.is_finite() && fixed.is_finite()).then(|| *q < fixed))
+        .map(|(_, q)| (q.is_finite() && fixed.is_finite()).then_some(*q < fixed))
         .collect();
     let light = ratios.first().map_or(f64::NAN, |r| r.1);
     claims.push(Claim::new(
@@ -784,7 +813,7 @@ fn fig_13(ctx: &mut Ctx) -> Result<FigOut> {
         rt.join("; "),
         "decreases with t̂ (soft catch)",
         "below the fixed target's for every free M̄, and < 0.85 for M̄ = 1",
-        all(&[all(&free), light.is_finite().then(|| light < 0.85)]),
+        all(&[all(&free), light.is_finite().then_some(light < 0.85)]),
     ));
     claims.push(Claim::new(
         "P13",
@@ -993,7 +1022,7 @@ fn fig_14b(ctx: &mut Ctx) -> Result<FigOut> {
             ),
             "Ī_t^ss rises with ρ̄",
             "ρ_s ≥ 0.8",
-            rho.is_finite().then(|| rho >= 0.8),
+            rho.is_finite().then_some(rho >= 0.8),
         ),
         Claim::new(
             "P7",
@@ -1313,7 +1342,7 @@ fn fig_17(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             "≤ 3% for every M̄",
             all(&spreads
                 .iter()
-                .map(|(_, s)| s.is_finite().then(|| *s <= 0.03))
+                .map(|(_, s)| s.is_finite().then_some(*s <= 0.03))
                 .collect::<Vec<_>>()),
         ));
         let (c, png) = p11(ctx)?;
@@ -1565,7 +1594,7 @@ fn fig_19b(ctx: &mut Ctx) -> Result<FigOut> {
             format!("{} vs {}", g(m_hi), g(m_lo)),
             "the H/W of the transition to the constrained behaviour decreases with decreasing μ",
             "lower for the lower μ",
-            (m_hi.is_finite() && m_lo.is_finite()).then(|| m_lo < m_hi),
+            (m_hi.is_finite() && m_lo.is_finite()).then_some(m_lo < m_hi),
         ),
         Claim::new(
             "P12",
@@ -1591,7 +1620,7 @@ fn fig_19b(ctx: &mut Ctx) -> Result<FigOut> {
             pct(diff),
             "constrained and unconstrained differ by ≤ 30%",
             "≤ 30%",
-            diff.is_finite().then(|| diff <= 0.30),
+            diff.is_finite().then_some(diff <= 0.30),
         ),
     ];
     let mut runs: Vec<String> = z.c_mu.iter().map(|m| format!("C_open_mu{m}")).collect();

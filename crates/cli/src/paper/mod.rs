@@ -565,11 +565,15 @@ pub struct Ctx<'a> {
     opts: Options,
     console: &'a Console,
     cache: HashMap<String, Rc<Done>>,
+    asked: Vec<String>,
 }
 
 impl Ctx<'_> {
     /// The finished built-in sweep `name` (run now, resumed, or from this invocation's cache).
     pub fn runs(&mut self, name: &str) -> Result<Rc<Done>> {
+        if !self.asked.iter().any(|a| a == name) {
+            self.asked.push(name.to_string());
+        }
         if let Some(d) = self.cache.get(name) {
             return Ok(d.clone());
         }
@@ -620,11 +624,32 @@ pub struct Report {
     pub out: Result<FigOut>,
     /// Wall seconds.
     pub seconds: f64,
+    /// Engine seconds of all the runs the figure uses.
+    pub run_seconds: f64,
+}
+
+/// Σ `wall_seconds` of a sweep's `timings.csv`.
+fn sweep_seconds(dir: &std::path::Path) -> f64 {
+    let Ok(text) = std::fs::read_to_string(dir.join("timings.csv")) else {
+        return 0.0;
+    };
+    let csv = crate::sweep::table::Csv::parse(&text);
+    csv.numbers("wall_seconds")
+        .map_or(0.0, |v| v.iter().filter(|x| x.is_finite()).sum())
 }
 
 fn run_figure(ctx: &mut Ctx, fig: &str) -> Report {
     let t0 = Instant::now();
+    ctx.asked.clear();
     let out = figs::figure(ctx, fig).and_then(|mut o| {
+        let mut listed = figs::sweeps_of(fig, &ctx.z);
+        let mut asked = ctx.asked.clone();
+        listed.sort();
+        asked.sort();
+        if listed != asked {
+            bail!("internal: Fig. {fig} used the sweeps {asked:?}, not {listed:?}");
+        }
+        o.runs = figs::sweeps_of(fig, &ctx.z);
         for c in &mut o.claims {
             c.figure = fig.to_string();
         }
@@ -643,10 +668,19 @@ fn run_figure(ctx: &mut Ctx, fig: &str) -> Report {
         crate::output::write_atomic(&ctx.fig_dir(fig)?.join("claims.md"), md.as_bytes())?;
         Ok(o)
     });
+    let run_seconds = match &out {
+        Ok(o) => o
+            .runs
+            .iter()
+            .map(|r| sweep_seconds(&ctx.out.join("runs").join(r)))
+            .sum(),
+        Err(_) => 0.0,
+    };
     Report {
         fig: fig.to_string(),
         out,
         seconds: t0.elapsed().as_secs_f64(),
+        run_seconds,
     }
 }
 
@@ -661,9 +695,7 @@ pub fn summary_md(reports: &[Report], scale: Scale) -> String {
     }
     all.sort_by_key(|c| c.id.trim_start_matches('P').parse::<u32>().unwrap_or(99));
     s.push_str(&claims::table_md(&all, true));
-    s.push_str(
-        "\n| figure | wall time | checks | hold | result |\n| --- | --- | --- | --- | --- |\n",
-    );
+    s.push_str("\nWall time: of this invocation, including the runs a figure was the first to need (runs shared with an earlier figure are reused). Run seconds: engine seconds of every run the figure uses (`timings.csv`), i.e. its cost on its own.\n\n| figure | wall time | run seconds | checks | hold | result |\n| --- | --- | --- | --- | --- | --- |\n");
     for r in reports {
         let (n, h, res) = match &r.out {
             Ok(o) => (
@@ -674,12 +706,43 @@ pub fn summary_md(reports: &[Report], scale: Scale) -> String {
             Err(e) => (0, 0, format!("error: {e:#}")),
         };
         s.push_str(&format!(
-            "| {} | {} | {n} | {h} | {res} |\n",
+            "| {} | {} | {:.0} | {n} | {h} | {res} |\n",
             r.fig,
-            hms(r.seconds)
+            hms(r.seconds),
+            r.run_seconds
         ));
     }
     s
+}
+
+/// `paper --dry-run`: validate every run of the figures and print their number and cost.
+fn plan(figs: &[&str], scale: Scale) -> Result<()> {
+    let z = Sizes::of(scale);
+    let mut seen: Vec<String> = vec![];
+    let (mut total_pts, mut total_cost) = (0, 0.0);
+    println!("{} scale", scale.name());
+    println!("| figure | new runs | DEM discs × steps | sweeps |\n| --- | --- | --- | --- |");
+    for f in figs {
+        let (mut n, mut cost) = (0, 0.0);
+        let names = figs::sweeps_of(f, &z);
+        for name in &names {
+            if seen.contains(name) {
+                continue;
+            }
+            seen.push(name.clone());
+            let Some(sw) = z.sweep(name) else {
+                bail!("internal: no built-in sweep {name}");
+            };
+            let pts = sw.points()?;
+            n += pts.len();
+            cost += pts.iter().map(|p| p.cost).sum::<f64>();
+        }
+        println!("| {f} | {n} | {cost:.2e} | {} |", names.join(", "));
+        total_pts += n;
+        total_cost += cost;
+    }
+    println!("in all: {total_pts} runs, {total_cost:.2e} discs × steps");
+    Ok(())
 }
 
 /// `sandslug paper`.
@@ -689,6 +752,7 @@ pub fn command(
     out: Option<PathBuf>,
     jobs: Option<usize>,
     threads: Option<usize>,
+    dry_run: bool,
 ) -> Result<()> {
     let Some(scale) = Scale::parse(scale) else {
         return Err(crate::config::InputError::Set {
@@ -715,6 +779,9 @@ pub fn command(
         }
         .into());
     }
+    if dry_run {
+        return plan(&figs, scale);
+    }
     let out = out.unwrap_or_else(|| PathBuf::from(format!("out/paper-{}", scale.name())));
     // Many small runs: by default one point per core.
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -729,6 +796,7 @@ pub fn command(
         opts,
         console: &console,
         cache: HashMap::new(),
+        asked: vec![],
     };
     let mut reports = vec![];
     for f in &figs {

@@ -212,9 +212,10 @@ pub fn summary_figure(
         }
         m
     };
-    // (y index, curve value index, model) → points.
+    // (y index, curve value index, model) → finite points and the y of points at x = ∞.
     type Key = (usize, usize, String);
-    let mut groups: Vec<(Key, Vec<(f64, f64)>, Vec<f64>)> = vec![];
+    type Group = (Key, Vec<(f64, f64)>, Vec<f64>);
+    let mut groups: Vec<Group> = vec![];
     for (p, r) in points.iter().zip(results) {
         let Some(r) = r else { continue };
         let Some(x) = lookup(&sweep.axes, &p.values, r, &f.x) else {

@@ -40,7 +40,9 @@ pub fn fits(sweep: &Sweep, points: &[Point], results: &[Option<Ordered>]) -> Vec
     let others: Vec<usize> = (0..sweep.axes.len())
         .filter(|&i| i != mi && sweep.axes[i].key != "target.kind")
         .collect();
-    let mut groups: Vec<(Vec<toml::Value>, Vec<(f64, f64)>)> = vec![];
+    // (values of the other axes, [(M̄, Ī_t^ss)]).
+    type Group = (Vec<toml::Value>, Vec<(f64, f64)>);
+    let mut groups: Vec<Group> = vec![];
     for (p, r) in points.iter().zip(results) {
         let Some(r) = r else { continue };
         let Some(m) = value_number(&p.values[mi]) else {
