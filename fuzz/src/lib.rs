@@ -116,7 +116,7 @@ fn check_case_file(file: &CaseFile) {
             return;
         }
     };
-    if !derived(&case) {
+    if !runnable(&case) {
         return;
     }
     // What `sandslug run` writes as case.toml, for a case `sandslug check` passes, must be
@@ -130,37 +130,42 @@ fn check_case_file(file: &CaseFile) {
     }
 }
 
-/// The derived values `sandslug check` computes (no allocation beyond the case); whether it
-/// passes (Δt finite, positive and within the stability limit, v̄0 finite).
-fn derived(c: &Case) -> bool {
+/// The derived values `sandslug check` computes (no allocation beyond the case); whether a
+/// run could start: Δt finite, positive and within the stability limit, and every SI value
+/// the engine is built from finite and positive (validation accepts keys whose products
+/// overflow, e.g. W = 1e300 D of D = 1e300 m; the column generator or the engine refuses them).
+pub fn runnable(c: &Case) -> bool {
     let f = &c.file;
     let models = [
         case::setup::pair_model(c),
         case::setup::wall_model(c, f.target.restitution, f.target.friction),
         case::setup::wall_model(c, f.side_walls.restitution, f.side_walls.friction),
     ];
-    for m in &models {
-        if let Ok(m) = m {
-            let _ = m.collision_time();
-            let _ = dem::world::stability_limit(m);
-        }
+    for m in models.iter().flatten() {
+        let _ = m.collision_time();
+        let _ = dem::world::stability_limit(m);
     }
     let _ = case::setup::max_overlap_fraction(c);
     let _ = case::setup::packing_lateral(c.sides);
-    let _ = (
-        c.simulated_height(),
-        c.disc_mass(),
-        c.areal_mass(),
-        c.eps_d(),
-    );
-    let _ = c.t_bar_unit();
+    let _ = (c.areal_mass(), c.eps_d(), c.t_bar_unit());
     let (Ok(dt), Ok(pair)) = (case::setup::time_step(c), &models[0]) else {
         return false;
     };
+    let vs = f.velocity_scale();
     dt.is_finite()
         && dt > 0.0
         && dt <= dem::world::stability_limit(pair)
-        && (c.v0 / f.velocity_scale()).is_finite()
+        && [
+            vs,
+            c.v0 / vs,
+            c.width,
+            c.simulated_height(),
+            c.end_time,
+            c.output_interval,
+            c.disc_mass(),
+        ]
+        .iter()
+        .all(|v| v.is_finite() && *v > 0.0)
 }
 
 /// What every successful parse promises.
