@@ -18,7 +18,11 @@ fn main() {
     let bytes = run.checkpoint("", b"");
     let enc = t.elapsed().as_secs_f64();
     let n = run.world.len();
-    println!("{n} discs: checkpoint {} bytes ({:.0} bytes per disc), encoded in {enc:.3} s", bytes.len(), bytes.len() as f64 / n as f64);
+    println!(
+        "{n} discs: checkpoint {} bytes ({:.0} bytes per disc), encoded in {enc:.3} s",
+        bytes.len(),
+        bytes.len() as f64 / n as f64
+    );
     let t = Instant::now();
     let tmp = std::env::temp_dir().join("sandslug_ckpt_cost.bin");
     std::fs::write(&tmp, &bytes).unwrap();
@@ -31,5 +35,8 @@ fn main() {
         std::hint::black_box(run.world.mechanical_energy());
     }
     let guard = t.elapsed().as_secs_f64() / reps as f64;
-    println!("energy guard: {:.2} ms per evaluation at {n} discs", guard * 1e3);
+    println!(
+        "energy guard: {:.2} ms per evaluation at {n} discs",
+        guard * 1e3
+    );
 }
