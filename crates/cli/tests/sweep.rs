@@ -294,3 +294,71 @@ fn the_table_has_the_axes_then_every_summary_scalar_and_no_clock() {
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert!(rows[0].contains(",dem,dem,") && rows[1].contains(",foam-analytic,foam-analytic,"));
 }
+
+#[test]
+fn a_damaged_checkpoint_of_an_interrupted_point_is_redone_afresh() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = resume_file(tmp.path());
+    let out = tmp.path().join("o");
+    assert_eq!(counts(&sweep(&f, &out, &["--limit", "1"])), (1, 0));
+    let partial = out.join("points/.partial-001-relative_density=0.2_mass_ratio=4");
+    std::fs::create_dir_all(&partial).unwrap();
+    std::fs::write(partial.join("checkpoint.bin"), b"not a checkpoint").unwrap();
+    assert_eq!(counts(&sweep(&f, &out, &[])), (5, 1));
+    assert!(!partial.exists());
+    let full = tmp.path().join("full");
+    assert_eq!(counts(&sweep(&f, &full, &[])), (6, 0));
+    assert_eq!(
+        std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
+        std::fs::read_to_string(full.join("sweep.csv")).unwrap()
+    );
+}
+
+#[test]
+fn an_interrupted_sweep_stops_with_130_and_resumes_to_the_same_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A short point, then a longer one (about 3000 discs for 2500 steps) that is interrupted.
+    let f = write(
+        tmp.path(),
+        "int.toml",
+        "[case.column]\nnormalised_velocity = 0.304\nwidth = 30\n[case.side_walls]\nfriction = 0.0\n[case.run]\nend_t_bar = 150\noutput_interval_t_bar = 5\n[axes]\n\"column.height\" = [30, 400]\n",
+    );
+    let out = tmp.path().join("o");
+    let child = bin()
+        .arg("sweep")
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .args(["--threads", "1"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let partial = out.join("points/.partial-001-height=400");
+    let t0 = std::time::Instant::now();
+    while !partial.exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    let full = tmp.path().join("full");
+    assert_eq!(counts(&sweep(&f, &full, &["--threads", "1"])), (2, 0));
+    if o.status.code() == Some(130) {
+        assert!(err.contains("interrupted"), "{err}");
+        assert!(partial.join("checkpoint.bin").exists());
+        // Only the interrupted point runs, from its checkpoint.
+        assert_eq!(counts(&sweep(&f, &out, &["--threads", "1"])), (1, 1));
+    } else {
+        // The machine was fast enough to finish first: nothing to resume.
+        assert!(o.status.success(), "{err}");
+        eprintln!("the sweep finished before the interrupt");
+    }
+    assert_eq!(
+        std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
+        std::fs::read_to_string(full.join("sweep.csv")).unwrap()
+    );
+}

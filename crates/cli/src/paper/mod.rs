@@ -798,6 +798,7 @@ pub fn command(
         cache: HashMap::new(),
         asked: vec![],
     };
+    let mut stopped = false;
     let mut reports = vec![];
     for f in &figs {
         let r = run_figure(&mut ctx, f);
@@ -814,7 +815,13 @@ pub fn command(
             Err(e) => format!("Fig. {f}: error: {e:#}"),
         };
         console.line(&line);
+        let interrupted =
+            matches!(&r.out, Err(e) if e.downcast_ref::<crate::Interrupted>().is_some());
         reports.push(r);
+        if interrupted {
+            stopped = true;
+            break;
+        }
     }
     drop(ctx);
     drop(console);
@@ -823,6 +830,16 @@ pub fn command(
         crate::output::write_atomic(&out.join("claims.md"), md.as_bytes())?;
     }
     println!("{md}");
+    if stopped {
+        return Err(crate::Interrupted {
+            message: format!(
+                "paper interrupted after {} of {} figures; run the same command again to go on (finished runs are reused, interrupted ones continue from their checkpoints)",
+                reports.len(),
+                figs.len()
+            ),
+        }
+        .into());
+    }
     if let Some(r) = reports.iter().find(|r| r.out.is_err()) {
         if let Err(e) = &r.out {
             bail!("Fig. {}: {e:#}", r.fig);

@@ -115,7 +115,20 @@ fn run_point(dir: &Path, p: &Point) -> Result<Ordered> {
         foam_overlay: false,
         resume,
     };
-    crate::commands::execute_with(&p.loaded, &partial, &opts)?;
+    if let Err(e) = crate::commands::execute_with(&p.loaded, &partial, &opts) {
+        // A checkpoint left by a run of another case (the sweep file changed since), or a
+        // damaged one, is refused as an input error: start that point afresh instead.
+        if !(resume && e.downcast_ref::<crate::config::InputError>().is_some()) {
+            return Err(e);
+        }
+        std::fs::remove_dir_all(&partial)
+            .with_context(|| format!("cannot remove {}", partial.display()))?;
+        let fresh = crate::commands::RunOptions {
+            foam_overlay: false,
+            resume: false,
+        };
+        crate::commands::execute_with(&p.loaded, &partial, &fresh)?;
+    }
     if final_dir.exists() {
         let stale = pd.join(format!(".stale-{}", p.dir_name));
         if stale.exists() {
@@ -266,6 +279,9 @@ pub fn run(
     });
     let next = AtomicUsize::new(0);
     let finished_flag = AtomicBool::new(false);
+    // SIGINT/SIGTERM: running DEM points write their checkpoint and stop; no new point starts.
+    let signal = crate::checkpoints::interrupt_flag();
+    let stopped = AtomicBool::new(false);
     let per_job = (opts.threads / opts.jobs).max(1);
     let jobs = opts.jobs.min(todo.len()).max(1);
     let n_todo = todo.len();
@@ -305,6 +321,10 @@ pub fn run(
                     .build()
                     .context("cannot set up a thread pool")?;
                 loop {
+                    if stopped.load(Ordering::SeqCst) || crate::checkpoints::interrupted(&signal) {
+                        stopped.store(true, Ordering::SeqCst);
+                        return Ok(());
+                    }
                     let k = next.fetch_add(1, Ordering::SeqCst);
                     if k >= todo.len() {
                         return Ok(());
@@ -335,6 +355,13 @@ pub fn run(
                                     st.done_now, n_todo, p.dir_name
                                 ));
                             }
+                        }
+                        Err(e) if e.downcast_ref::<crate::Interrupted>().is_some() => {
+                            stopped.store(true, Ordering::SeqCst);
+                            console.line(&format!(
+                                "{name}: point {} ({label}) interrupted; its checkpoint is kept",
+                                p.dir_name
+                            ));
                         }
                         Err(e) => {
                             let msg = format!("{e:#}");
@@ -377,6 +404,16 @@ pub fn run(
         return Err(e);
     }
     let st = state.into_inner().unwrap_or_else(|e| e.into_inner());
+    if stopped.load(Ordering::SeqCst) {
+        let done = st.results.iter().filter(|r| r.is_some()).count();
+        return Err(crate::Interrupted {
+            message: format!(
+                "{name} interrupted: {done} of {} points finished, tables written; run the same command again to go on (interrupted points continue from their checkpoints)",
+                points.len()
+            ),
+        }
+        .into());
+    }
     let mut failed = st.failed;
     failed.sort_by_key(|f| f.0);
     Ok(Outcome {
