@@ -218,6 +218,18 @@ fn list_stale(w: &World, d: &integrate::DriftStat) -> bool {
     if d.frontier || d.spread() >= skin {
         return true;
     }
+    // Periodic sides: rebuild on the lab-frame displacement too, so discs that crossed x1 = W are
+    // wrapped back into [0, W) regularly even when the whole column drifts together.
+    if let Lateral::Periodic { .. } = w.walls.lateral {
+        let b = d.disp_box;
+        let (mx, my) = (b[0].abs().max(b[1].abs()), b[2].abs().max(b[3].abs()));
+        if d.any() && (mx * mx + my * my).sqrt() > 0.5 * skin {
+            return true;
+        }
+        if w.neighbors.frozen > 0 && w.free_shift.norm() > 0.5 * skin {
+            return true;
+        }
+    }
     if d.any()
         && (dyt - d.disp_box[2] >= skin || (walls && d.disp_box[1].max(-d.disp_box[0]) >= skin))
     {
