@@ -163,9 +163,14 @@ impl NeighborList {
         let span_x = period.unwrap_or(xmax - xmin).max(c);
         let span_y = (ymax - ymin).max(c);
         let mut cell = c;
-        let cells = (span_x / cell).floor().max(1.0) * (span_y / cell).floor().max(1.0);
+        let count = |cell: f64| (span_x / cell).floor().max(1.0) * (span_y / cell).floor().max(1.0);
+        let cells = count(cell);
         if cells > max_cells {
             cell *= (cells / max_cells).sqrt();
+        }
+        // An elongated extent (one side under a cell) needs more growth than the square root.
+        while count(cell) > max_cells {
+            cell *= 2.0;
         }
         let nx = ((span_x / cell).floor() as usize).max(1);
         let ny = ((span_y / cell).floor() as usize).max(1);

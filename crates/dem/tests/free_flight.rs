@@ -114,3 +114,18 @@ fn a_column_starting_above_the_frontier_still_hits_the_target() {
         assert!((x - y).abs() <= tol * scale, "sample {k}: {x} vs {y}");
     }
 }
+
+#[test]
+fn a_disc_far_away_on_a_thin_extent_keeps_the_grid_small() {
+    // Two discs 1e7 D apart along x2 with no width: the cell count must stay bounded (found by
+    // fuzzing restored checkpoints: the grid once asked for 12 GB).
+    let pos = vec![Vec2::new(0.0, 0.5 * D), Vec2::new(0.0, 1e7 * D)];
+    let vel = vec![Vec2::ZERO; 2];
+    let mut w = World::new(spec(pos, vel, 0.8, 0.7, Lateral::Open)).unwrap();
+    w.free_flight = false;
+    let mut p = Pipeline::new();
+    p.step(&mut w).unwrap();
+    let g = w.neighbors.grid;
+    assert!(g.nx * g.ny <= 64, "{} × {} cells", g.nx, g.ny);
+    assert!(w.neighbors.heap_bytes() < 1 << 20);
+}
