@@ -362,3 +362,27 @@ fn an_interrupted_sweep_stops_with_130_and_resumes_to_the_same_table() {
         std::fs::read_to_string(full.join("sweep.csv")).unwrap()
     );
 }
+
+#[test]
+fn every_example_sweep_validates() {
+    let mut n = 0;
+    for e in std::fs::read_dir(fixtures()).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let o = bin()
+                .arg("sweep")
+                .arg(&p)
+                .arg("--dry-run")
+                .output()
+                .unwrap();
+            assert!(
+                o.status.success(),
+                "{}: {}",
+                p.display(),
+                String::from_utf8_lossy(&o.stderr)
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 2);
+}
