@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 bin=target/x86_64-unknown-linux-gnu/release
-if [ $# -eq 0 ]; then targets=(lammps_data csv_xy case_toml); else targets=("$1"); fi
+if [ $# -eq 0 ]; then targets=(lammps_data csv_xy case_toml checkpoint); else targets=("$1"); fi
 extra=("${@:2}")
 for t in "${targets[@]}"; do
   found=$(mktemp -d)

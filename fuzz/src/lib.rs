@@ -10,6 +10,9 @@
 //!   writer's output reads back bit for bit; `validate_column` agrees with a brute-force O(N²)
 //!   check of bounds and overlaps (first disc in input order, its earliest partner).
 //! - `csv_xy`: the same, with ids 1..N.
+//! - `checkpoint`: `case::checkpoint::parse` of the input as read from disk and, with its CRC-32
+//!   appended (so that mutations get past the checksum), `Run::restore` into a small run built
+//!   from [`CHECKPOINT_CASE`] (not yet stepping the restored run: README, finding 4).
 //! - `case_toml`: `sandslug`'s own `parse_case` (crates/cli/src/config.rs, compiled in here)
 //!   with `--set` overrides, `CaseFile::validate`, the derived values `sandslug check` prints,
 //!   and the resolved file (what `case.toml` records) serialises and validates again.
@@ -17,11 +20,14 @@
 //! The same inputs run in normal CI through `crates/case/tests/fuzz_corpus.rs` and
 //! `crates/cli/tests/fuzz_corpus.rs`, which read `fuzz/corpus/`.
 
+use case::checkpoint::Parsed;
 use case::packing::Lateral;
 use case::spec::{Case, CaseFile};
+use case::Run;
 use case::{
     parse_csv_xy, parse_lammps_data, validate_column, write_lammps_data, CaseError, ImportedDisc,
 };
+use std::sync::OnceLock;
 
 /// `sandslug`'s case loading, compiled from the CLI's own source (the CLI is a binary crate).
 #[allow(dead_code)]
@@ -286,4 +292,60 @@ fn check_against_brute_force(
         got.is_ok(),
         "valid column (W = {width}, {lateral:?}, D = {d}) rejected: {got:?}"
     );
+}
+
+/// The case every `checkpoint` input is restored into: a column of about 15 discs, with profile
+/// and snapshot times so that the output cursors have somewhere to point. Its seeds in the
+/// corpus are checkpoints of this run (`examples/checkpoint_seeds.rs`).
+pub const CHECKPOINT_CASE: &str = "[column]\nwidth = 6\nheight = 6\nrelative_density = 0.3\n\
+    [run]\nend_t_bar = 2\noutput_interval_t_bar = 0.25\nprofile_times_t_bar = [0.5, 2]\n\
+    snapshot_times_t_bar = [1]\n";
+
+/// A fresh run of [`CHECKPOINT_CASE`] (the case and positions are built once).
+pub fn checkpoint_run() -> Run {
+    static START: OnceLock<(Case, Vec<[f64; 2]>)> = OnceLock::new();
+    let (case, positions) = START.get_or_init(|| {
+        let file = config::parse_case(CHECKPOINT_CASE, "checkpoint.toml", &[])
+            .unwrap_or_else(|e| panic!("{e}"));
+        let case = file.validate().unwrap_or_else(|e| panic!("{e}"));
+        let positions = case::setup::generate_positions(&case).unwrap_or_else(|e| panic!("{e}"));
+        (case, positions)
+    });
+    Run::new(case.clone(), positions).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The input with its CRC-32 appended, as `Run::checkpoint` frames it.
+pub fn with_crc(data: &[u8]) -> Vec<u8> {
+    let mut framed = data.to_vec();
+    framed.extend_from_slice(&dem::codec::crc32(data).to_le_bytes());
+    framed
+}
+
+/// `checkpoint` target.
+pub fn checkpoint(data: &[u8]) {
+    for bytes in [data.to_vec(), with_crc(data)] {
+        match case::checkpoint::parse(&bytes) {
+            Ok(parsed) => restore(&parsed),
+            Err(e) => {
+                let _ = e.to_string();
+            }
+        }
+    }
+}
+
+fn restore(parsed: &Parsed) {
+    let _ = (parsed.case_toml.len(), parsed.caller.len());
+    let mut run = checkpoint_run();
+    match run.restore(parsed) {
+        Ok(()) => {
+            // The CLI goes on running a restored run, but a restored state is not checked
+            // beyond its sizes and indices, and stepping a hostile one makes the engine's
+            // neighbour grid allocate without bound or overflow (fuzz/README.md, finding 4;
+            // not fixed yet): the steps are left out until it is.
+            let _ = run.summary(0.0);
+        }
+        Err(e) => {
+            let _ = e.to_string();
+        }
+    }
 }

@@ -237,3 +237,55 @@ fn case_toml_regressions() {
         })
     ));
 }
+
+/// As fuzz/src/lib.rs: the run every `checkpoint` input is restored into.
+const CHECKPOINT_CASE: &str = "[column]\nwidth = 6\nheight = 6\nrelative_density = 0.3\n\
+    [run]\nend_t_bar = 2\noutput_interval_t_bar = 0.25\nprofile_times_t_bar = [0.5, 2]\n\
+    snapshot_times_t_bar = [1]\n";
+
+fn checkpoint_run() -> case::Run {
+    let file: CaseFile = toml::from_str(CHECKPOINT_CASE).expect("parses");
+    let case = file.validate().expect("validates");
+    let positions = case::setup::generate_positions(&case).expect("packs");
+    case::Run::new(case, &positions).expect("builds")
+}
+
+fn with_crc(data: &[u8]) -> Vec<u8> {
+    let mut framed = data.to_vec();
+    framed.extend_from_slice(&dem::codec::crc32(data).to_le_bytes());
+    framed
+}
+
+/// What the fuzz target `checkpoint` does with one input: parse it as read and with its CRC-32
+/// appended, and restore it into a fresh run.
+fn replay_checkpoint(data: &[u8]) -> Vec<Result<(), CaseError>> {
+    let mut results = vec![];
+    for bytes in [data.to_vec(), with_crc(data)] {
+        let restored = case::checkpoint::parse(&bytes).and_then(|parsed| {
+            let mut run = checkpoint_run();
+            // As the fuzz target: the restored run is not stepped (fuzz/README.md, finding 4).
+            run.restore(&parsed)
+        });
+        if let Err(e) = &restored {
+            let _ = e.to_string();
+        }
+        results.push(restored);
+    }
+    results
+}
+
+#[test]
+fn checkpoint_corpus_never_panics() {
+    let files = corpus("checkpoint");
+    let failed: Vec<&str> = files
+        .iter()
+        .filter(|(_, bytes)| catch_unwind(AssertUnwindSafe(|| replay_checkpoint(bytes))).is_err())
+        .map(|(name, _)| name.as_str())
+        .collect();
+    assert!(failed.is_empty(), "checkpoint: panicked on {failed:?}");
+    // The seeds are checkpoints of CHECKPOINT_CASE without their CRC: they restore once it is
+    // appended, and not as they are.
+    let seed = std::fs::read(corpus_dir("checkpoint").join("seed_mid.ckpt")).unwrap();
+    let results = replay_checkpoint(&seed);
+    assert!(results[0].is_err() && results[1].is_ok(), "{results:?}");
+}
