@@ -77,7 +77,11 @@ pub fn pair_forces(
                     let dy = y[j] - yi;
                     let r2 = dx * dx + dy * dy;
                     if r2 >= d2 {
-                        list.xi[e] = 0.0;
+                        // Only a contact that just ended has history to discard; skip the store
+                        // for the many entries that are already zero.
+                        if list.xi[e] != 0.0 {
+                            list.xi[e] = 0.0;
+                        }
                         continue;
                     }
                     let r = r2.sqrt();
