@@ -1,0 +1,231 @@
+//! Problem A, the shock in the column: Fig. 7 (strip profiles ⟨v2⟩(x2) at three times, P4)
+//! and Figs. 8a–c (the steady shock width against e, ρ̄ and v̄0, P4).
+
+use super::common::{asymptote, fig, line, markers, one, INF};
+use crate::paper::claims::{g, spearman, Claim};
+use crate::paper::data::{xy, Rec, Select};
+use crate::paper::{Ctx, FigOut};
+use anyhow::{bail, Result};
+use case::profile::{shock_width, Strip};
+use viz::LegendPosition;
+
+/// Profiles of a run: (t̄, strips) nearest to each requested time.
+fn profiles_at(r: &Rec, times: &[f64]) -> Result<Vec<(f64, Vec<Strip>)>> {
+    let csv = r.profiles()?;
+    let (Some(t), Some(x), Some(v), Some(c)) = (
+        csv.numbers("t_bar"),
+        csv.numbers("x2_over_D"),
+        csv.numbers("v2_over_v0"),
+        csv.numbers("count"),
+    ) else {
+        bail!("profiles.csv lacks its columns");
+    };
+    let mut all: Vec<(f64, Vec<Strip>)> = vec![];
+    for k in 0..t.len() {
+        let strip = Strip {
+            x2_over_d: x[k],
+            v2_over_v0: v[k],
+            count: c[k] as u32,
+        };
+        match all.last_mut() {
+            Some(last) if last.0 == t[k] => last.1.push(strip),
+            _ => all.push((t[k], vec![strip])),
+        }
+    }
+    Ok(times
+        .iter()
+        .filter_map(|&tt| {
+            all.iter()
+                .min_by(|a, b| (a.0 - tt).abs().total_cmp(&(b.0 - tt).abs()))
+                .cloned()
+        })
+        .collect())
+}
+
+pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
+    let d = ctx.runs("A_e")?;
+    let z = ctx.z.clone();
+    let caption = z.a_caption(z.a_end, z.a_window);
+    let short = z.short("A");
+    let r = Rec::all(&d).with("column.normalised_velocity", 0.304);
+    let e_lo = z
+        .a_e
+        .iter()
+        .copied()
+        .filter(|&e| e <= 0.5)
+        .fold(f64::NAN, f64::max);
+    let hi = one(&r.with("particles.restitution", 0.99), "e = 0.99")?;
+    let lo = one(&r.with("particles.restitution", e_lo), "e ≤ 0.5")?;
+    let mut files = vec![];
+    let mut widths = vec![];
+    for (name, rec, e) in [("fig7a.png", hi, 0.99), ("fig7b.png", lo, e_lo)] {
+        let sub = if e == 0.99 { "a" } else { "b" };
+        let mut f = fig(
+            &format!("Fig. 7{sub}: ⟨v2⟩/v0 against x2/D, e = {e}"),
+            "x2/D",
+            "⟨v2⟩/v0",
+            &short,
+        );
+        f.legend = LegendPosition::LowerRight;
+        let profs = profiles_at(&rec, &z.fig7_times)?;
+        // Show up to 1.5× the highest position where the sand has been slowed (⟨v2⟩/v0 > −0.85).
+        let mut front: f64 = 0.0;
+        for (i, (t, strips)) in profs.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = strips.iter().map(|s| (s.x2_over_d, s.v2_over_v0)).collect();
+            front = front.max(
+                pts.iter()
+                    .filter(|p| p.1 > -0.85)
+                    .map(|p| p.0)
+                    .fold(0.0, f64::max),
+            );
+            f.series.push(line(format!("t̄ = {}", g(*t)), pts, i, 2));
+        }
+        let all_t: Vec<f64> = z
+            .a_profiles
+            .iter()
+            .copied()
+            .filter(|&t| t >= z.a_window[0] && t <= z.a_window[1])
+            .collect();
+        let ws: Vec<f64> = profiles_at(&rec, &all_t)?
+            .iter()
+            .filter_map(|(_, s)| shock_width(s))
+            .collect();
+        widths.push((e, rec.num("shock_width_over_D"), ws));
+        let xm = (front * 1.5).max(10.0);
+        f.x_range = Some((0.0, xm));
+        for (lvl, k) in [(-0.85, 6), (-0.15, 7)] {
+            f.series
+                .push(asymptote(format!("⟨v2⟩/v0 = {lvl}"), lvl, 0.0, xm, k));
+        }
+        files.push(ctx.png("7", name, &f)?);
+    }
+    let (w_hi, w_lo) = (widths[0].1, widths[1].1);
+    let spread = |ws: &[f64]| {
+        let (mn, mx) = ws
+            .iter()
+            .fold((INF, 0.0f64), |(a, b), &w| (a.min(w), b.max(w)));
+        mx / mn
+    };
+    let s_hi = spread(&widths[0].2);
+    let s_lo = spread(&widths[1].2);
+    let claims = vec![
+        Claim::new(
+            "P4",
+            format!("steady shock width, e = 0.99 against e = {e_lo}"),
+            format!("w = {} D vs {} D", g(w_hi), g(w_lo)),
+            "w is greater for e = 0.99 than for e = 0.5",
+            "w(0.99) > w(0.5)",
+            (w_hi.is_finite() && w_lo.is_finite()).then_some(w_hi > w_lo),
+        ),
+        Claim::new(
+            "P4",
+            format!("shock width at e = {e_lo}"),
+            format!("{} D", g(w_lo)),
+            "on the order of a particle diameter for e ≤ 0.5",
+            "w ≤ 2 D",
+            w_lo.is_finite().then_some(w_lo <= 2.0),
+        ),
+        Claim::new(
+            "P4",
+            "the shock keeps a steady width: largest/smallest width over the profiles in the window",
+            format!("e = 0.99: {}, e = {e_lo}: {}", g(s_hi), g(s_lo)),
+            "the width remains approximately constant",
+            "ratio ≤ 1.5 for both",
+            (s_hi.is_finite() && s_lo.is_finite()).then_some(s_hi <= 1.5 && s_lo <= 1.5),
+        ),
+    ];
+    Ok(FigOut::new(
+        "strip profiles ⟨v2⟩(x2) at three times, e = 0.99 and e = 0.5",
+        format!("{caption}; profiles at t̄ = {:?}", z.fig7_times),
+        files,
+        claims,
+    ))
+}
+
+pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
+    let (sweep, key, xl, title, trend) = match id {
+        "8a" => ("A_e", "particles.restitution", "e", "w/D against e", 1.0),
+        "8b" => (
+            "A_rho",
+            "column.relative_density",
+            "ρ̄",
+            "w/D against ρ̄",
+            -1.0,
+        ),
+        _ => (
+            "A_v",
+            "column.normalised_velocity",
+            "v̄0",
+            "w/D against v̄0",
+            -1.0,
+        ),
+    };
+    let d = ctx.runs(sweep)?;
+    let z = ctx.z.clone();
+    let caption = z.a_caption(z.a_end, z.a_window);
+    let short = z.short("A");
+    let mut r = Rec::all(&d).model("dem");
+    if id != "8c" {
+        r = r.with("column.normalised_velocity", 0.304);
+    }
+    let pts = xy(&r, |x| x.num(key), |x| x.num("shock_width_over_D"));
+    let mut f = fig(&format!("Fig. {id}: {title}"), xl, "w/D", &short);
+    f.series.push(markers("DEM", pts.clone(), 0));
+    f.y_range = Some((0.0, pts.iter().map(|p| p.1).fold(2.0, f64::max) * 1.15));
+    let files = vec![ctx.png(id, &format!("fig{id}.png"), &f)?];
+    let rho = spearman(&pts);
+    let wmax = pts.iter().map(|p| p.1).fold(f64::NAN, f64::max);
+    let direction = if trend > 0.0 {
+        "decreases as e decreases"
+    } else {
+        "decreases as it increases"
+    };
+    let mut claims = vec![
+        Claim::new(
+            "P4",
+            format!(
+                "trend of w with {xl}: Spearman rank correlation over {} runs",
+                pts.len()
+            ),
+            format!(
+                "{} (w from {} to {} D)",
+                g(rho),
+                g(pts.first().map_or(f64::NAN, |p| p.1)),
+                g(pts.last().map_or(f64::NAN, |p| p.1))
+            ),
+            format!("w {direction}"),
+            if trend > 0.0 {
+                "ρ_s ≥ 0.8"
+            } else {
+                "ρ_s ≤ −0.8"
+            },
+            rho.is_finite().then_some(rho * trend >= 0.8),
+        ),
+        Claim::new(
+            "P4",
+            "largest shock width",
+            format!("{} D", g(wmax)),
+            "at most ≈ 10 D",
+            "≤ 12 D",
+            wmax.is_finite().then_some(wmax <= 12.0),
+        ),
+    ];
+    if id == "8a" {
+        let lo: Vec<f64> = pts.iter().filter(|p| p.0 <= 0.5).map(|p| p.1).collect();
+        let m = lo.iter().copied().fold(f64::NAN, f64::max);
+        claims.push(Claim::new(
+            "P4",
+            "largest w for e ≤ 0.5",
+            format!("{} D", g(m)),
+            "≈ 1 D for e ≤ 0.5",
+            "≤ 2 D",
+            m.is_finite().then_some(m <= 2.0),
+        ));
+    }
+    Ok(FigOut::new(
+        format!("steady shock width, {title}"),
+        caption,
+        files,
+        claims,
+    ))
+}
