@@ -4,63 +4,25 @@
 //! CLI's path less the `--set` overrides, which crates/cli/tests/fuzz_corpus.rs replays). No
 //! call may panic; a few known-bad inputs must give their documented error.
 
+mod fuzz_replay;
+
 use case::packing::Lateral;
 use case::spec::CaseFile;
 use case::{parse_csv_xy, parse_lammps_data, validate_column, CaseError, ImportedDisc};
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::{Path, PathBuf};
+use fuzz_replay::{corpus_dir, split_sets};
 
 /// As in fuzz/src/lib.rs.
 const DIAMETERS: [f64; 2] = [2e-4, 1.0];
 const WIDTHS_D: [f64; 5] = [1.0, 2.0, 3.0, 10.0, 1e9];
-const SET_MARKER: &str = "#%set";
-
-fn corpus_dir(target: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/corpus")
-        .join(target)
-}
-
-/// Every file of a corpus, sorted; panics if the folder is missing or empty.
-fn corpus(target: &str) -> Vec<(String, Vec<u8>)> {
-    let dir = corpus_dir(target);
-    let entries = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("corpus folder {} is missing: {e}", dir.display()));
-    let mut files: Vec<(String, Vec<u8>)> = entries
-        .map(|e| e.expect("corpus entry").path())
-        .filter(|p| p.is_file())
-        .map(|p| {
-            let bytes = std::fs::read(&p).expect("read corpus file");
-            (p.file_name().unwrap().to_string_lossy().into_owned(), bytes)
-        })
-        .collect();
-    assert!(
-        !files.is_empty(),
-        "corpus folder {} is empty",
-        dir.display()
-    );
-    files.sort();
-    files
-}
 
 fn read(target: &str, name: &str) -> String {
     let path = corpus_dir(target).join(name);
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// Run `f` on every file; fail naming each file that panicked.
+/// Run `f` on every file as text; fail naming each file that panicked.
 fn replay(target: &str, f: impl Fn(&str)) -> usize {
-    let files = corpus(target);
-    let failed: Vec<&str> = files
-        .iter()
-        .filter(|(_, bytes)| {
-            let text = String::from_utf8_lossy(bytes);
-            catch_unwind(AssertUnwindSafe(|| f(&text))).is_err()
-        })
-        .map(|(name, _)| name.as_str())
-        .collect();
-    assert!(failed.is_empty(), "{target}: panicked on {failed:?}");
-    files.len()
+    fuzz_replay::replay(target, |bytes| f(&String::from_utf8_lossy(bytes)))
 }
 
 fn columns(discs: &[ImportedDisc], d: f64) {
@@ -103,14 +65,7 @@ fn csv_xy_corpus_never_panics() {
 fn case_toml_corpus_never_panics() {
     let n = replay("case_toml", |text| {
         // The `--set` arguments after a `#%set` line are not TOML: leave them out.
-        let mut end = 0;
-        for line in text.split_inclusive('\n') {
-            if line.trim_end_matches(['\n', '\r']) == SET_MARKER {
-                break;
-            }
-            end += line.len();
-        }
-        let toml_text = &text[..end];
+        let (toml_text, _) = split_sets(text);
         match toml::from_str::<CaseFile>(toml_text) {
             Ok(file) => {
                 if let Err(e) = file.validate() {
@@ -276,13 +231,9 @@ fn replay_checkpoint(data: &[u8]) -> Vec<Result<(), CaseError>> {
 
 #[test]
 fn checkpoint_corpus_never_panics() {
-    let files = corpus("checkpoint");
-    let failed: Vec<&str> = files
-        .iter()
-        .filter(|(_, bytes)| catch_unwind(AssertUnwindSafe(|| replay_checkpoint(bytes))).is_err())
-        .map(|(name, _)| name.as_str())
-        .collect();
-    assert!(failed.is_empty(), "checkpoint: panicked on {failed:?}");
+    fuzz_replay::replay("checkpoint", |bytes| {
+        replay_checkpoint(bytes);
+    });
     // The seeds are checkpoints of CHECKPOINT_CASE without their CRC: they restore once it is
     // appended, and not as they are.
     let seed = std::fs::read(corpus_dir("checkpoint").join("seed_mid.ckpt")).unwrap();

@@ -8,58 +8,13 @@
 #[path = "../src/config.rs"]
 mod config;
 
+/// The corpus files, the replay and the `#%set` split, shared with the case crate's replay.
+#[path = "../../case/tests/fuzz_replay/mod.rs"]
+mod fuzz_replay;
+
 use config::{initial_positions, parse_case, InputError, Loaded};
+use fuzz_replay::{corpus, corpus_dir, replay, split_sets};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::{Path, PathBuf};
-
-/// As in fuzz/src/lib.rs.
-const SET_MARKER: &str = "#%set";
-const MAX_SETS: usize = 16;
-
-fn corpus_dir(target: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/corpus")
-        .join(target)
-}
-
-/// Every file of a corpus, sorted; panics if the folder is missing or empty.
-fn corpus(target: &str) -> Vec<(String, Vec<u8>)> {
-    let dir = corpus_dir(target);
-    let entries = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("corpus folder {} is missing: {e}", dir.display()));
-    let mut files: Vec<(String, Vec<u8>)> = entries
-        .map(|e| e.expect("corpus entry").path())
-        .filter(|p| p.is_file())
-        .map(|p| {
-            let bytes = std::fs::read(&p).expect("read corpus file");
-            (p.file_name().unwrap().to_string_lossy().into_owned(), bytes)
-        })
-        .collect();
-    assert!(
-        !files.is_empty(),
-        "corpus folder {} is empty",
-        dir.display()
-    );
-    files.sort();
-    files
-}
-
-/// The TOML text of a `case_toml` input and its `--set` arguments.
-fn split_sets(text: &str) -> (&str, Vec<String>) {
-    let mut offset = 0;
-    for line in text.split_inclusive('\n') {
-        if line.trim_end_matches(['\n', '\r']) == SET_MARKER {
-            let sets = text[offset + line.len()..]
-                .lines()
-                .take(MAX_SETS)
-                .map(str::to_string)
-                .collect();
-            return (&text[..offset], sets);
-        }
-        offset += line.len();
-    }
-    (text, Vec::new())
-}
 
 /// What the fuzz target `case_toml` does with one input.
 fn load(text: &str) {
@@ -113,16 +68,7 @@ fn load(text: &str) {
 
 #[test]
 fn case_toml_corpus_through_parse_case() {
-    let files = corpus("case_toml");
-    let failed: Vec<&str> = files
-        .iter()
-        .filter(|(_, bytes)| {
-            let text = String::from_utf8_lossy(bytes);
-            catch_unwind(AssertUnwindSafe(|| load(&text))).is_err()
-        })
-        .map(|(name, _)| name.as_str())
-        .collect();
-    assert!(failed.is_empty(), "case_toml: panicked on {failed:?}");
+    replay("case_toml", |bytes| load(&String::from_utf8_lossy(bytes)));
 }
 
 #[test]

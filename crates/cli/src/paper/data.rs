@@ -1,7 +1,8 @@
 //! Building the paper's sweeps in code and reading their results back.
 
 use crate::sweep::figure::lookup;
-use crate::sweep::file::{apply_axis_value, value_number, value_text, Axis, Mode, Point, Sweep};
+use crate::sweep::file::{apply_axis_value, value_number, value_text, Axis, Mode, Sweep};
+use crate::sweep::points::Point;
 use crate::sweep::table::{Csv, Ordered};
 use crate::sweep::Done;
 use anyhow::{Context, Result};

@@ -13,7 +13,8 @@
 //!   not depend on `jobs`.
 
 use super::console::{hms, Console};
-use super::file::{point_label, Point, Sweep};
+use super::file::Sweep;
+use super::points::{point_label, Point};
 use super::table::{sweep_csv, timings_csv, Ordered, TableRow};
 use crate::output::write_atomic;
 use anyhow::{anyhow, Context, Result};

@@ -6,7 +6,8 @@
 //! A point whose x is infinite (M̄ = ∞, the fixed target) cannot sit on the axis; it is drawn
 //! as a dotted horizontal asymptote across the plot, labelled "M̄ → ∞".
 
-use super::file::{value_number, value_text, Axis, FigureSource, FigureSpec, Point, Sweep};
+use super::file::{value_number, value_text, Axis, FigureSource, FigureSpec, Sweep};
+use super::points::{point_label, Point};
 use super::table::{Csv, Ordered};
 use anyhow::{Context, Result};
 use std::path::Path;
@@ -339,7 +340,7 @@ pub fn timeseries_figure(
         let model = model_of(&sweep.axes, &p.values, r);
         for (yi, y) in f.y.iter().enumerate() {
             let Some(ys) = csv.numbers(y) else { continue };
-            let mut lab = super::file::point_label(&sweep.axes, &p.values);
+            let mut lab = point_label(&sweep.axes, &p.values);
             if f.y.len() > 1 {
                 lab = format!("{} {lab}", label(y));
             }

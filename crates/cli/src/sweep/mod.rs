@@ -1,8 +1,8 @@
 //! `sandslug sweep`: parametric sweeps over any case keys.
 //!
-//! A sweep file ([`file`]) holds a base case and axes; every point is a normal run folder
-//! `DIR/points/<index>-<slug>/` made by `commands::execute`, and `DIR/sweep.csv` has one row
-//! per finished point ([`table`]). Sweeps resume ([`exec`]): a rerun skips finished points.
+//! A sweep file ([`file`]) holds a base case and axes; every point ([`points`]) is a normal run
+//! folder `DIR/points/<index>-<slug>/` made by `commands::execute`, and `DIR/sweep.csv` has one
+//! row per finished point ([`table`]). Sweeps resume ([`exec`]): a rerun skips finished points.
 //! With a `target.mass_ratio` axis, `DIR/fits.csv` holds the fit of Eq. 20 ([`fit`]) per group
 //! of the other axes; `DIR/figures/*.png` are the sweep's figures ([`figure`]).
 
@@ -11,13 +11,15 @@ pub mod exec;
 pub mod figure;
 pub mod file;
 pub mod fit;
+pub mod points;
 pub mod table;
 
 use crate::config::InputError;
 use anyhow::Result;
 use console::Console;
 use exec::{Options, Outcome};
-use file::{value_number, value_text, Point, Sweep};
+use file::{value_number, value_text, Sweep};
+use points::Point;
 use std::path::{Path, PathBuf};
 use table::{csv_cell, Ordered};
 
