@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use case::foam_model;
 use case::profile::Profile;
 use case::series::Row;
-use case::spec::{CaseFile, Height, HeightFile, ModelKind, Sides, TargetSpec};
+use case::spec::{CaseFile, Height, HeightFile, ModelKind, TargetSpec};
 use case::{Case, Run};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -600,92 +600,4 @@ pub fn demo(out: PathBuf, threads: Option<usize>) -> Result<()> {
     };
     execute(&loaded, &out)?;
     Ok(())
-}
-
-/// The benchmark case B1.
-pub fn b1_case(steps: u64) -> Result<Case> {
-    let mut f = CaseFile::default();
-    f.column.width = 100.0;
-    f.column.height = Some(HeightFile::Diameters(1000.0));
-    f.column.relative_density = 0.2;
-    f.column.velocity = Some(500.0);
-    f.column.seed = 1;
-    f.column.sides = Sides::Walls;
-    f.side_walls.friction = 0.0;
-    let mut c = f.validate().map_err(InputError::Case)?;
-    let dt = case::setup::time_step(&c).map_err(InputError::Case)?;
-    c.end_time = steps as f64 * dt;
-    c.output_interval = c.end_time;
-    c.profile_times.clear();
-    Ok(c)
-}
-
-/// `sandslug bench`.
-pub fn bench(threads: Option<usize>, steps: u64, write_data: Option<PathBuf>) -> Result<()> {
-    set_threads(threads)?;
-    let c = b1_case(steps)?;
-    let t0 = Instant::now();
-    let pos = case::setup::generate_positions(&c).map_err(InputError::Case)?;
-    let t_gen = t0.elapsed().as_secs_f64();
-    if let Some(path) = write_data {
-        let d = c.diameter;
-        let top = pos.iter().fold(0.0f64, |a, p| a.max(p[1])) + 5.0 * d;
-        let text = case::write_lammps_data(&pos, d, c.density, [0.0, c.width], [-2.0 * d, top]);
-        write_atomic(&path, text.as_bytes())?;
-        println!(
-            "wrote the initial state to {} (dt = {:.15e} s)",
-            path.display(),
-            case::setup::time_step(&c).map_err(InputError::Case)?
-        );
-    }
-    let mut run =
-        Run::with_pipeline(c, &pos, dem::Pipeline::with_clock(clock)).map_err(InputError::Case)?;
-    let t1 = Instant::now();
-    while !run.advance(1000)? {}
-    let secs = t1.elapsed().as_secs_f64();
-    let n = run.world.len();
-    println!("case B1: W = 100 D, H = 1000 D, ρ̄ = 0.2, v0 = 500 m/s, seed 1, fixed target, frictionless side walls");
-    println!("threads      {}", rayon::current_num_threads());
-    println!("discs        {n}");
-    println!("steps        {}", run.world.step);
-    println!("generate     {t_gen:.3} s");
-    println!("seconds      {secs:.3}");
-    println!(
-        "p-steps/s    {:.4e}",
-        n as f64 * run.world.step as f64 / secs
-    );
-    println!("rebuilds     {}", run.world.neighbors.builds);
-    let t = run.timers();
-    println!(
-        "stages       integrate {:.3} s, neighbour {:.3} s, pairs {:.3} s, walls+guards {:.3} s, rest {:.3} s",
-        t.integrate,
-        t.neighbor,
-        t.pairs,
-        t.walls,
-        secs - t.integrate - t.neighbor - t.pairs - t.walls
-    );
-    println!(
-        "state bytes  {:.0} per disc",
-        run.world.heap_bytes() as f64 / n as f64
-    );
-    if let Some(kb) = peak_rss_kb() {
-        println!(
-            "peak RSS     {:.1} MB ({:.0} bytes per disc)",
-            kb as f64 / 1024.0,
-            kb as f64 * 1024.0 / n as f64
-        );
-    }
-    Ok(())
-}
-
-/// Seconds since the first call (the stage clock lent to the engine).
-fn clock() -> f64 {
-    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
-    START.get_or_init(Instant::now).elapsed().as_secs_f64()
-}
-
-fn peak_rss_kb() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
-    line.split_whitespace().nth(1)?.parse().ok()
 }

@@ -1,5 +1,6 @@
 //! `sandslug`: sand columns striking rigid targets.
 
+mod bench;
 mod checkpoints;
 mod commands;
 mod compare;
@@ -114,14 +115,21 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
-    /// Time the standard benchmark case B1 (W = 100 D, H = 1000 D, ρ̄ = 0.2, 20,000 steps).
+    /// Time a benchmark case stage by stage (b1: W = 100 D, H = 1000 D, ρ̄ = 0.2, 20,000 steps;
+    /// dense: ρ̄ = 0.4, H = 500 D, 24,000 steps; paper-a: problem A at paper scale to t̄ = 4000).
     Bench {
+        /// Which case.
+        #[arg(long, value_enum, default_value = "b1")]
+        case: bench::BenchCase,
         /// Worker threads.
         #[arg(long)]
         threads: Option<usize>,
-        /// Steps (default 20,000).
-        #[arg(long, default_value_t = 20_000)]
-        steps: u64,
+        /// Steps (default: 20,000 for b1, 24,000 for dense, to t̄ = 4000 for paper-a).
+        #[arg(long)]
+        steps: Option<u64>,
+        /// Override a key of the case (repeatable), e.g. run.skin=0.8.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
         /// Also write the initial state as a LAMMPS data file here (for bench/lammps.sh).
         #[arg(long)]
         write_data: Option<PathBuf>,
@@ -204,10 +212,12 @@ fn main() -> ExitCode {
         Command::Check { case, sets } => commands::check(&case, &sets),
         Command::Demo { out, threads } => commands::demo(out, threads),
         Command::Bench {
+            case,
             threads,
             steps,
+            sets,
             write_data,
-        } => commands::bench(threads, steps, write_data),
+        } => bench::bench(case, threads, steps, &sets, write_data),
         Command::Sweep {
             sweep,
             out,

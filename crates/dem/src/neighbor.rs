@@ -20,6 +20,11 @@ use rayon::prelude::*;
 /// work decomposition and every reduction order are the same on any number of threads.
 pub const CHUNK: usize = 1024;
 
+/// The particle store is re-sorted by cell at the first rebuild and every `SORT_EVERY`-th after
+/// it; the rebuilds between only bin (discs move less than a skin per rebuild, so the store stays
+/// nearly cell-ordered, and re-sorting every time cost more than it saved: see the commit log).
+pub const SORT_EVERY: u64 = 16;
+
 /// The neighbour entries of one chunk of consecutive discs (CSR layout).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ListChunk {
@@ -53,10 +58,10 @@ pub struct Grid {
 impl Grid {
     #[inline(always)]
     fn cell_xy(&self, x: f64, y: f64) -> (usize, usize) {
-        let cx = ((x - self.x0) / self.cw).floor();
-        let cy = ((y - self.y0) / self.ch).floor();
-        let cx = (cx.max(0.0) as usize).min(self.nx - 1);
-        let cy = (cy.max(0.0) as usize).min(self.ny - 1);
+        // `as` truncates towards zero and saturates (negative and NaN give 0), which equals
+        // floor-then-clamp here and avoids a libm call per disc.
+        let cx = (((x - self.x0) / self.cw) as usize).min(self.nx - 1);
+        let cy = (((y - self.y0) / self.ch) as usize).min(self.ny - 1);
         (cx, cy)
     }
 }
@@ -79,7 +84,12 @@ pub struct NeighborList {
     spare: Vec<ListChunk>,
     cell_start: Vec<u32>,
     cell_of: Vec<u32>,
+    /// Cell-ordered disc indices (the counting sort's output).
     perm: Vec<u32>,
+    /// Positions and frozen flags in cell order (`xs[k]` is disc `perm[k]`'s x).
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    fs: Vec<bool>,
     old_ids: Vec<u32>,
     permute: PermuteScratch,
 }
@@ -106,10 +116,11 @@ impl NeighborList {
         self.diameter + self.skin
     }
 
-    /// Re-bin, re-sort the particles by cell and rebuild the list, carrying each pair's
-    /// tangential history across by stable id. `period` is the lateral period for periodic
-    /// sides (positions are wrapped into [0, period) first). Untouched discs above
-    /// `frozen_above` [m] are frozen: they get no entries and appear in no one's entries.
+    /// Re-bin (and at every [`SORT_EVERY`]-th rebuild re-sort the particles by cell) and rebuild
+    /// the list, carrying each pair's tangential history across by stable id. `period` is the
+    /// lateral period for periodic sides (positions are wrapped into [0, period) first).
+    /// Untouched discs above `frozen_above` [m] are frozen: they get no entries and appear in no
+    /// one's entries.
     pub fn rebuild(
         &mut self,
         p: &mut Particles,
@@ -123,7 +134,13 @@ impl NeighborList {
             }
         }
         self.grid = self.make_grid(p, period)?;
-        self.sort(p);
+        self.bin(p);
+        let sorted = self.builds.is_multiple_of(SORT_EVERY);
+        if sorted {
+            self.old_ids.clear();
+            self.old_ids.extend_from_slice(&p.id);
+            p.permute(&self.perm, &mut self.permute);
+        }
         let mut frozen = 0;
         for i in 0..n {
             let f = p.untouched[i] && p.y[i] > frozen_above;
@@ -131,7 +148,8 @@ impl NeighborList {
             frozen += f as usize;
         }
         self.frozen = frozen;
-        self.build_lists(p);
+        self.gather_cells(p, sorted);
+        self.build_lists(p, sorted);
         p.x_ref.copy_from_slice(&p.x);
         p.y_ref.copy_from_slice(&p.y);
         debug_assert_eq!(n, p.n_local);
@@ -204,8 +222,9 @@ impl NeighborList {
         }
     }
 
-    /// Counting sort by cell (stable, so deterministic), then permute every particle array.
-    fn sort(&mut self, p: &mut Particles) {
+    /// Counting sort by cell (stable, so deterministic): `perm` lists the discs in cell order,
+    /// `cell_start` where each cell's run begins.
+    fn bin(&mut self, p: &Particles) {
         let n = p.n_local;
         let g = self.grid;
         let ncell = g.nx * g.ny;
@@ -234,12 +253,29 @@ impl NeighborList {
             self.cell_start[c] = self.cell_start[c - 1];
         }
         self.cell_start[0] = 0;
-        self.old_ids.clear();
-        self.old_ids.extend_from_slice(&p.id);
-        p.permute(&self.perm, &mut self.permute);
     }
 
-    fn build_lists(&mut self, p: &Particles) {
+    /// Copy positions and frozen flags into cell order for the candidate scans. After a re-sort
+    /// the store itself is in cell order; `perm` (kept for the history carry) then maps new
+    /// indices to old ones, and the cell run of slot k is disc k.
+    fn gather_cells(&mut self, p: &Particles, sorted: bool) {
+        let n = p.n_local;
+        self.xs.clear();
+        self.ys.clear();
+        self.fs.clear();
+        if sorted {
+            self.xs.extend_from_slice(&p.x[..n]);
+            self.ys.extend_from_slice(&p.y[..n]);
+            self.fs.extend_from_slice(&p.frozen[..n]);
+        } else {
+            self.xs.extend(self.perm.iter().map(|&i| p.x[i as usize]));
+            self.ys.extend(self.perm.iter().map(|&i| p.y[i as usize]));
+            self.fs
+                .extend(self.perm.iter().map(|&i| p.frozen[i as usize]));
+        }
+    }
+
+    fn build_lists(&mut self, p: &Particles, sorted: bool) {
         let n = p.n_local;
         let nchunks = n.div_ceil(CHUNK);
         std::mem::swap(&mut self.chunks, &mut self.spare);
@@ -247,12 +283,15 @@ impl NeighborList {
         let g = self.grid;
         let cut2 = self.cutoff() * self.cutoff();
         let cell_start = &self.cell_start;
+        // Without a re-sort the indices did not change: old index = new index.
         let carry = history::Carry {
             old: &self.spare,
-            old_ids: &self.old_ids,
-            perm: &self.perm,
+            old_ids: if sorted { &self.old_ids } else { &p.id },
+            perm: if sorted { Some(&self.perm) } else { None },
         };
         let (x, y, id, frozen) = (&p.x, &p.y, &p.id, &p.frozen);
+        let (xs, ys, fs) = (&self.xs, &self.ys, &self.fs);
+        let members = &self.perm;
         self.chunks
             .par_iter_mut()
             .enumerate()
@@ -270,7 +309,7 @@ impl NeighborList {
                     }
                     let (xi, yi) = (x[i], y[i]);
                     let (cx, cy) = g.cell_xy(xi, yi);
-                    let old_i = carry.perm[i] as usize;
+                    let old_i = carry.old_index(i);
                     for dy in -1i64..=1 {
                         let ny = cy as i64 + dy;
                         if ny < 0 || ny >= g.ny as i64 {
@@ -285,16 +324,20 @@ impl NeighborList {
                             }
                             let cell = ny as usize * g.nx + nx as usize;
                             let (a, b) = (cell_start[cell] as usize, cell_start[cell + 1] as usize);
-                            for j in a..b {
-                                if j == i || frozen[j] {
+                            for k in a..b {
+                                if fs[k] {
                                     continue;
                                 }
-                                let mut ddx = x[j] - xi;
+                                let mut ddx = xs[k] - xi;
                                 if let Some(w) = g.period {
                                     ddx = min_image(ddx, w);
                                 }
-                                let ddy = y[j] - yi;
+                                let ddy = ys[k] - yi;
                                 if ddx * ddx + ddy * ddy < cut2 {
+                                    let j = if sorted { k } else { members[k] as usize };
+                                    if j == i {
+                                        continue;
+                                    }
                                     chunk.nbr.push(j as u32);
                                     chunk.xi.push(carry.lookup(old_i, id[j]));
                                 }
@@ -325,6 +368,8 @@ impl NeighborList {
                 + self.perm.capacity()
                 + self.old_ids.capacity())
                 * 4
+            + (self.xs.capacity() + self.ys.capacity()) * 8
+            + self.fs.capacity()
     }
 }
 

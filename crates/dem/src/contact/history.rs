@@ -15,11 +15,17 @@ pub struct Carry<'a> {
     pub old: &'a [ListChunk],
     /// Stable ids in the previous array order.
     pub old_ids: &'a [u32],
-    /// New index → previous index.
-    pub perm: &'a [u32],
+    /// New index → previous index, when the store was re-sorted (`None`: indices unchanged).
+    pub perm: Option<&'a [u32]>,
 }
 
 impl Carry<'_> {
+    /// The previous index of the disc now at `i`.
+    #[inline]
+    pub fn old_index(&self, i: usize) -> usize {
+        self.perm.map_or(i, |p| p[i] as usize)
+    }
+
     /// The ξ of the previous entry (old disc `old_i`, neighbour with stable id `id_j`), or 0.
     #[inline]
     pub fn lookup(&self, old_i: usize, id_j: u32) -> f64 {
