@@ -186,6 +186,9 @@ impl Run {
         mut pipe: Pipeline,
     ) -> Result<Run, CaseError> {
         let mut world = build_world(&case, positions)?;
+        // The free stream at the top of the column is drifted lazily; every observation below
+        // syncs it first (exact: see dem's tail.rs).
+        world.defer_tail = true;
         pipe.prepare(&mut world)?;
         let dt = world.dt;
         let steps_per_output = ((case.output_interval / dt).round() as u64).max(1);
@@ -254,6 +257,7 @@ impl Run {
             k += 1;
             let s = self.world.step;
             if s.is_multiple_of(self.steps_per_output) || s == self.total_steps {
+                self.world.sync_tail();
                 let interval = (s - self.rows.last().map_or(0, |_| self.last_row_step())) as f64
                     * self.world.dt;
                 self.record_row(interval);
@@ -269,6 +273,8 @@ impl Run {
                 self.done = true;
             }
         }
+        // Callers read the world between calls (frames, checkpoints, summaries).
+        self.world.sync_tail();
         Ok(self.done)
     }
 
@@ -355,6 +361,7 @@ impl Run {
         while self.next_profile < self.case.profile_times.len()
             && self.world.time + half >= self.case.profile_times[self.next_profile]
         {
+            self.world.sync_tail();
             let t_bar = self.world.time / self.case.t_bar_unit();
             self.profiles
                 .push(strip_profile(&self.world, self.case.v0, t_bar));
@@ -367,6 +374,7 @@ impl Run {
         while self.next_snapshot < self.case.snapshot_times.len()
             && self.world.time + half >= self.case.snapshot_times[self.next_snapshot]
         {
+            self.world.sync_tail();
             // Several requested times inside one step give one snapshot.
             if self
                 .snapshots

@@ -19,6 +19,16 @@ fn bad(msg: impl Into<String>) -> DemError {
 
 /// Append the world's dynamic state to `out`.
 pub fn encode_state(w: &World, out: &mut Writer) {
+    // A deferred tail is stored with its positions brought up to date (exact at any time).
+    let synced;
+    let w = if w.tail_lag() > 0 {
+        let mut c = w.clone();
+        c.sync_tail();
+        synced = c;
+        &synced
+    } else {
+        w
+    };
     let p = &w.particles;
     out.u64(w.step);
     out.f64(w.time);
@@ -228,5 +238,9 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     nb.grid = grid;
     nb.chunks = chunks;
     w.walls.set_candidates(cands);
+    // The tail is a function of the stored state (tail.rs), so it is found again.
+    w.tail = w.particles.n_local;
+    w.tail_lag = 0;
+    w.settle_tail();
     Ok(())
 }

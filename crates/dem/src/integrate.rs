@@ -65,18 +65,20 @@ pub struct Frontier {
     pub tol2: f64,
 }
 
-/// v += ½Δt·F/m, ω += ½Δt·τ/I, then x += Δt·v. Returns the largest squared displacement since the
+/// v += ½Δt·F/m, ω += ½Δt·τ/I, then x += Δt·v, for discs `0..n` (the rest is the deferred
+/// tail, see `tail.rs`). Returns the largest squared displacement since the
 /// last rebuild among the non-frozen discs, whether one of them crossed the [`Frontier`], and the
 /// first non-finite disc, if any. Deterministic (max, or and first index do not depend on the
 /// order of reduction).
 pub fn kick_drift(
     p: &mut Particles,
+    n: usize,
     half_dt_m: f64,
     half_dt_i: f64,
     dt: f64,
     fr: Frontier,
 ) -> DriftStat {
-    let n = p.n_local;
+    let n = n.min(p.n_local);
     let Particles {
         x,
         y,
@@ -157,9 +159,9 @@ pub fn kick_drift(
         })
 }
 
-/// Second half kick: v += ½Δt·F/m, ω += ½Δt·τ/I.
-pub fn kick(p: &mut Particles, half_dt_m: f64, half_dt_i: f64) {
-    let n = p.n_local;
+/// Second half kick: v += ½Δt·F/m, ω += ½Δt·τ/I, for discs `0..n`.
+pub fn kick(p: &mut Particles, n: usize, half_dt_m: f64, half_dt_i: f64) {
+    let n = n.min(p.n_local);
     let Particles {
         vx,
         vy,

@@ -17,6 +17,7 @@ pub mod neighbor;
 pub mod pairs;
 pub mod particles;
 pub mod step;
+mod tail;
 pub mod world;
 
 pub use boundary::{Lateral, Target, TargetKind};

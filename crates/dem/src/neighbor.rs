@@ -120,45 +120,60 @@ impl NeighborList {
     /// the list, carrying each pair's tangential history across by stable id. `period` is the
     /// lateral period for periodic sides (positions are wrapped into [0, period) first).
     /// Untouched discs above `frozen_above` [m] are frozen: they get no entries and appear in no
-    /// one's entries.
+    /// one's entries. Only discs `0..limit` are looked at; the rest (the deferred tail, see
+    /// `tail.rs`) must be frozen already and stays so. A re-sorting rebuild
+    /// ([`NeighborList::sorts_next`]) needs `limit = n_local`.
     pub fn rebuild(
         &mut self,
         p: &mut Particles,
         period: Option<f64>,
         frozen_above: f64,
+        limit: usize,
     ) -> Result<(), DemError> {
-        let n = p.n_local;
+        let n_all = p.n_local;
+        let n = limit.min(n_all);
+        let sorted = self.sorts_next();
+        if sorted && n != n_all {
+            return Err(DemError::Setup(
+                "a re-sorting neighbour rebuild must look at every disc".into(),
+            ));
+        }
         if let Some(w) = period {
-            for x in p.x.iter_mut() {
+            for x in p.x[..n].iter_mut() {
                 *x = x.rem_euclid(w);
             }
         }
-        self.grid = self.make_grid(p, period)?;
-        self.bin(p);
-        let sorted = self.builds.is_multiple_of(SORT_EVERY);
+        // The grid spans every disc, tail included, so that the cells and hence every list are
+        // exactly those of a rebuild that looks at all discs (the deferred tail is exact).
+        self.grid = self.make_grid(p, n_all, period)?;
+        self.bin(p, n);
         if sorted {
             self.old_ids.clear();
             self.old_ids.extend_from_slice(&p.id);
             p.permute(&self.perm, &mut self.permute);
         }
-        let mut frozen = 0;
+        let mut frozen = n_all - n;
         for i in 0..n {
             let f = p.untouched[i] && p.y[i] > frozen_above;
             p.frozen[i] = f;
             frozen += f as usize;
         }
         self.frozen = frozen;
-        self.gather_cells(p, sorted);
-        self.build_lists(p, sorted);
-        p.x_ref.copy_from_slice(&p.x);
-        p.y_ref.copy_from_slice(&p.y);
-        debug_assert_eq!(n, p.n_local);
+        self.gather_cells(p, n, sorted);
+        self.build_lists(p, n, sorted);
+        p.x_ref[..n].copy_from_slice(&p.x[..n]);
+        p.y_ref[..n].copy_from_slice(&p.y[..n]);
         self.builds += 1;
         Ok(())
     }
 
-    fn make_grid(&self, p: &Particles, period: Option<f64>) -> Result<Grid, DemError> {
-        let n = p.n_local;
+    /// Whether the next rebuild re-sorts the store by cell (the first and every
+    /// [`SORT_EVERY`]-th).
+    pub fn sorts_next(&self) -> bool {
+        self.builds.is_multiple_of(SORT_EVERY)
+    }
+
+    fn make_grid(&self, p: &Particles, n: usize, period: Option<f64>) -> Result<Grid, DemError> {
         let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for i in 0..n {
             xmin = xmin.min(p.x[i]);
@@ -224,8 +239,7 @@ impl NeighborList {
 
     /// Counting sort by cell (stable, so deterministic): `perm` lists the discs in cell order,
     /// `cell_start` where each cell's run begins.
-    fn bin(&mut self, p: &Particles) {
-        let n = p.n_local;
+    fn bin(&mut self, p: &Particles, n: usize) {
         let g = self.grid;
         let ncell = g.nx * g.ny;
         self.cell_of.clear();
@@ -258,8 +272,7 @@ impl NeighborList {
     /// Copy positions and frozen flags into cell order for the candidate scans. After a re-sort
     /// the store itself is in cell order; `perm` (kept for the history carry) then maps new
     /// indices to old ones, and the cell run of slot k is disc k.
-    fn gather_cells(&mut self, p: &Particles, sorted: bool) {
-        let n = p.n_local;
+    fn gather_cells(&mut self, p: &Particles, n: usize, sorted: bool) {
         self.xs.clear();
         self.ys.clear();
         self.fs.clear();
@@ -275,9 +288,10 @@ impl NeighborList {
         }
     }
 
-    fn build_lists(&mut self, p: &Particles, sorted: bool) {
-        let n = p.n_local;
-        let nchunks = n.div_ceil(CHUNK);
+    /// Lists for discs `0..n`; discs from `n` to `n_local` get empty ones.
+    fn build_lists(&mut self, p: &Particles, n: usize, sorted: bool) {
+        let n_all = p.n_local;
+        let nchunks = n_all.div_ceil(CHUNK);
         std::mem::swap(&mut self.chunks, &mut self.spare);
         self.chunks.resize_with(nchunks, ListChunk::default);
         let g = self.grid;
@@ -297,13 +311,13 @@ impl NeighborList {
             .enumerate()
             .for_each(|(c, chunk)| {
                 let lo = c * CHUNK;
-                let hi = (lo + CHUNK).min(n);
+                let hi = (lo + CHUNK).min(n_all);
                 chunk.start.clear();
                 chunk.nbr.clear();
                 chunk.xi.clear();
                 chunk.start.push(0);
                 for i in lo..hi {
-                    if frozen[i] {
+                    if i >= n || frozen[i] {
                         chunk.start.push(chunk.nbr.len() as u32);
                         continue;
                     }

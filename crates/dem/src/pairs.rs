@@ -20,10 +20,13 @@ pub struct PairStat {
     pub contacts: u64,
 }
 
-/// Overwrite every disc's force and torque with the sum of its pair contacts.
+/// Overwrite the force and torque of discs `0..n` with the sum of their pair contacts (discs
+/// from `n` on, the deferred tail, have no entries and keep their zero forces).
 /// `stats` receives one entry per chunk (resized as needed; no allocation once warm).
+#[allow(clippy::too_many_arguments)]
 pub fn pair_forces(
     p: &mut Particles,
+    n: usize,
     lists: &mut [ListChunk],
     model: &ContactModel,
     diameter: f64,
@@ -31,8 +34,9 @@ pub fn pair_forces(
     dt: f64,
     stats: &mut Vec<PairStat>,
 ) {
-    let n = p.n_local;
-    stats.resize(lists.len(), PairStat::default());
+    let n = n.min(p.n_local);
+    stats.clear();
+    stats.resize(n.div_ceil(CHUNK), PairStat::default());
     let Particles {
         x,
         y,

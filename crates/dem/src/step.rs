@@ -85,7 +85,12 @@ impl Pipeline {
             reach: w.disc.diameter * (1.0 + 1e-9),
             tol2: (1e-11 * w.disc.diameter).powi(2),
         };
-        let drift = integrate::kick_drift(&mut w.particles, hm, hi, dt, frontier);
+        // Discs from `active` on are the deferred tail (tail.rs): not touched until synced.
+        let active = w.tail.min(w.particles.n_local);
+        let drift = integrate::kick_drift(&mut w.particles, active, hm, hi, dt, frontier);
+        if active < w.particles.n_local {
+            w.tail_lag += 1;
+        }
         if let Some(i) = drift.non_finite {
             let p = &w.particles;
             return Err(DemError::NonFinite {
@@ -112,7 +117,7 @@ impl Pipeline {
         let t3 = self.tick();
 
         // 4. Half kick with the new forces.
-        integrate::kick(&mut w.particles, hm, hi);
+        integrate::kick(&mut w.particles, w.tail, hm, hi);
         let t4 = self.tick();
         self.timers.integrate += (t1 - t0) + (t4 - t3);
         self.timers.neighbor += t2 - t1;
@@ -128,17 +133,31 @@ impl Pipeline {
 
     fn rebuild(&mut self, w: &mut World) -> Result<(), DemError> {
         let period = w.walls.lateral.period();
+        w.sync_tail();
         w.frozen_above = if w.free_flight {
             frontier_height(w)
         } else {
             f64::INFINITY
         };
         w.free_shift = crate::math::Vec2::ZERO;
+        // A re-sort looks at every disc (and rebuilds the tail from scratch); the other rebuilds
+        // leave alone the part of the tail that stays frozen.
+        let limit = if w.neighbors.sorts_next() {
+            w.particles.n_local
+        } else {
+            w.rebuild_limit(w.frozen_above)
+        };
         w.neighbors
-            .rebuild(&mut w.particles, period, w.frozen_above)?;
+            .rebuild(&mut w.particles, period, w.frozen_above, limit)?;
+        w.settle_tail();
         check_escape(w)?;
-        w.walls
-            .rebuild(&w.particles, &w.target, w.disc.radius(), w.neighbors.skin);
+        w.walls.rebuild(
+            &w.particles,
+            w.tail,
+            &w.target,
+            w.disc.radius(),
+            w.neighbors.skin,
+        );
         w.target.y_ref = w.target.y;
         self.counters.rebuilds += 1;
         Ok(())
@@ -150,6 +169,7 @@ impl Pipeline {
         let t0 = self.tick();
         pair_forces(
             &mut w.particles,
+            w.tail,
             &mut w.neighbors.chunks,
             &w.pair,
             d,
@@ -251,7 +271,8 @@ fn list_stale(w: &World, d: &integrate::DriftStat) -> bool {
 fn frontier_height(w: &World) -> f64 {
     let p = &w.particles;
     let mut top = w.target.y + w.disc.radius();
-    for i in 0..p.n_local {
+    // The tail is untouched: only discs before it can be disturbed.
+    for i in 0..w.tail.min(p.n_local) {
         if !p.untouched[i] && p.y[i] > top {
             top = p.y[i];
         }
@@ -268,7 +289,8 @@ fn check_escape(w: &World) -> Result<(), DemError> {
         Lateral::Walls { width } => Some(width),
         _ => None,
     };
-    for i in 0..p.n_local {
+    // The tail is frozen, above the frontier and clear of the side walls.
+    for i in 0..w.tail.min(p.n_local) {
         let through = if p.y[i] < yt {
             "the target"
         } else if width.is_some_and(|wd| p.x[i] < 0.0 || p.x[i] > wd) {

@@ -105,6 +105,15 @@ pub struct World {
     pub always_rebuild: bool,
     /// Touching disc pairs in the current step.
     pub pair_contacts: u64,
+    /// Defer the drift of the frozen tail of the store (see `tail.rs`): exact, and much cheaper
+    /// for long free-flight columns, but positions of the tail are current only after
+    /// [`World::sync_tail`]. Default off; [`World::sync_tail`] must be called before reading
+    /// positions when on.
+    pub defer_tail: bool,
+    /// Start of the deferred tail (`n_local`: none).
+    pub(crate) tail: usize,
+    /// Steps the tail has missed.
+    pub(crate) tail_lag: u64,
 }
 
 impl World {
@@ -195,6 +204,9 @@ impl World {
             free_flight: true,
             always_rebuild: false,
             pair_contacts: 0,
+            defer_tail: false,
+            tail: spec.positions.len(),
+            tail_lag: 0,
             particles: Particles::default(),
         };
         std::mem::swap(&mut w.particles, &mut particles);

@@ -129,3 +129,116 @@ fn a_disc_far_away_on_a_thin_extent_keeps_the_grid_small() {
     assert!(g.nx * g.ny <= 64, "{} × {} cells", g.nx, g.ny);
     assert!(w.neighbors.heap_bytes() < 1 << 20);
 }
+
+/// A column that starts 40 D above the target (so most of it flies freely for a while), stepped
+/// with or without the deferred tail; `sync_every` syncs the tail now and then, as observers do.
+fn tail_run(defer: bool, lateral: Lateral, sync_every: usize) -> (World, usize) {
+    let pos: Vec<Vec2> = column(900, 20.0 * D, 120.0 * D, 7)
+        .into_iter()
+        .map(|p| p + Vec2::new(0.0, 40.0 * D))
+        .collect();
+    let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
+    let mut w = World::new(spec(pos, vel, 0.8, 0.7, lateral)).unwrap();
+    w.defer_tail = defer;
+    let mut pipe = Pipeline::new();
+    let mut most_deferred = 0;
+    for k in 0..3000 {
+        pipe.step(&mut w).unwrap();
+        most_deferred = most_deferred.max(w.len() - w.tail_start());
+        if sync_every > 0 && k % sync_every == 0 {
+            w.sync_tail();
+        }
+    }
+    w.sync_tail();
+    (w, most_deferred)
+}
+
+#[test]
+fn the_deferred_tail_is_bit_identical_to_drifting_every_disc() {
+    for lateral in [
+        Lateral::Walls { width: 20.0 * D },
+        Lateral::Periodic { width: 20.0 * D },
+    ] {
+        let (a, deferred) = tail_run(true, lateral, 0);
+        let (b, none) = tail_run(false, lateral, 0);
+        let (c, _) = tail_run(true, lateral, 37);
+        assert!(deferred > 300, "the tail must engage: {deferred} discs");
+        assert_eq!(none, 0);
+        assert!(a.impulses.target > 0.0, "the column reached the target");
+        same_discs(&a, &b);
+        same_discs(&a, &c);
+        assert_eq!(a.impulses, b.impulses);
+        assert_eq!(a.neighbors.chunks, b.neighbors.chunks);
+    }
+}
+
+#[test]
+fn a_checkpoint_taken_while_the_tail_lags_restores_exactly() {
+    let lateral = Lateral::Walls { width: 20.0 * D };
+    let pos: Vec<Vec2> = column(900, 20.0 * D, 120.0 * D, 7)
+        .into_iter()
+        .map(|p| p + Vec2::new(0.0, 40.0 * D))
+        .collect();
+    let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
+    let make = || {
+        let mut w = World::new(spec(pos.clone(), vel.clone(), 0.8, 0.7, lateral)).unwrap();
+        w.defer_tail = true;
+        w
+    };
+    let mut full = make();
+    let mut pipe = Pipeline::new();
+    let mut bytes = None;
+    for k in 0..2000 {
+        pipe.step(&mut full).unwrap();
+        if k == 700 {
+            assert!(full.tail_lag() > 0 && full.tail_start() < full.len());
+            let mut out = dem::codec::Writer::new();
+            dem::checkpoint::encode_state(&full, &mut out);
+            bytes = Some(out.buf);
+        }
+    }
+    full.sync_tail();
+    let mut resumed = make();
+    let mut p2 = Pipeline::new();
+    p2.prepare(&mut resumed).unwrap();
+    let b = bytes.unwrap();
+    let mut r = dem::codec::Reader::new(&b);
+    dem::checkpoint::decode_state(&mut resumed, &mut r).unwrap();
+    while resumed.step < full.step {
+        p2.step(&mut resumed).unwrap();
+    }
+    resumed.sync_tail();
+    same_discs(&full, &resumed);
+    assert_eq!(full.impulses, resumed.impulses);
+}
+
+/// The two worlds hold the same discs bit for bit (names the first difference).
+fn same_discs(a: &World, b: &World) {
+    let (p, q) = (&a.particles, &b.particles);
+    assert_eq!(p.id, q.id, "disc order");
+    for (name, u, v) in [
+        ("x", &p.x, &q.x),
+        ("y", &p.y, &q.y),
+        ("vx", &p.vx, &q.vx),
+        ("vy", &p.vy, &q.vy),
+        ("omega", &p.omega, &q.omega),
+        ("fx", &p.fx, &q.fx),
+        ("fy", &p.fy, &q.fy),
+        ("tq", &p.tq, &q.tq),
+    ] {
+        if let Some(i) = (0..u.len()).find(|&i| u[i].to_bits() != v[i].to_bits()) {
+            panic!(
+                "{name} of disc id {} (index {i} of {}, tail from {} / {}): {:e} vs {:e}",
+                p.id[i],
+                u.len(),
+                a.tail_start(),
+                b.tail_start(),
+                u[i],
+                v[i]
+            );
+        }
+    }
+    assert_eq!(p.untouched, q.untouched);
+    assert_eq!(p.frozen, q.frozen);
+    assert_eq!(p.wall_xi, q.wall_xi);
+}

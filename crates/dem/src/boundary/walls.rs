@@ -50,18 +50,20 @@ impl Walls {
     }
 
     /// Rebuild the candidate lists: discs whose gap to a plane is below `skin` [m].
-    pub fn rebuild(&mut self, p: &Particles, target: &Target, radius: f64, skin: f64) {
+    /// Only discs `0..n` are considered (the deferred tail is clear of every plane).
+    pub fn rebuild(&mut self, p: &Particles, n: usize, target: &Target, radius: f64, skin: f64) {
         self.near_target.clear();
         self.near_left.clear();
         self.near_right.clear();
         let reach = radius + skin;
-        for i in 0..p.n_local {
+        let n = n.min(p.n_local);
+        for i in 0..n {
             if p.y[i] - target.y < reach {
                 self.near_target.push(i as u32);
             }
         }
         if let Lateral::Walls { width } = self.lateral {
-            for i in 0..p.n_local {
+            for i in 0..n {
                 if p.x[i] < reach {
                     self.near_left.push(i as u32);
                 }

@@ -1,0 +1,123 @@
+//! The deferred free-flight tail: frozen discs at the end of the store that are not touched at
+//! all between rebuilds.
+//!
+//! A frozen disc (see [`crate::neighbor`]) has no list entries and feels no force, so each step
+//! velocity Verlet only does x ← x + Δt·v for it (its kicks add +0). When
+//! [`World::defer_tail`] is on, the maximal run of such discs at the end of the store, the
+//! *tail*, is left out of the kicks, the drift, the pair pass and the rebuilds, and the steps it
+//! missed are replayed one by one by [`World::sync_tail`]: the same additions in the same order,
+//! so positions are bit for bit those of the plain path. After a re-sort by cell the tail is the
+//! top of the column, i.e. the free stream the front has not reached; it shrinks as the frontier
+//! moves up, and grows back at the next re-sort.
+//!
+//! Eligible for the tail: frozen, no lateral velocity and no spin (x stays fixed, so a disc clear
+//! of the side walls stays clear and needs no wall check), clear of both side walls.
+
+use crate::boundary::Lateral;
+use crate::neighbor::CHUNK;
+use crate::world::World;
+use rayon::prelude::*;
+
+impl World {
+    /// Index where the tail begins (`n_local` when there is none).
+    pub fn tail_start(&self) -> usize {
+        self.tail
+    }
+
+    /// Steps the tail has not been drifted for (see [`World::sync_tail`]).
+    pub fn tail_lag(&self) -> u64 {
+        self.tail_lag
+    }
+
+    /// Bring the tail's positions up to date: replay the drift of every step it missed
+    /// (x ← x + Δt·v, once per step, exactly as the plain path). Call before reading positions;
+    /// the pipeline calls it at every rebuild. Idempotent and exact at any time.
+    pub fn sync_tail(&mut self) {
+        let lag = self.tail_lag;
+        if lag == 0 {
+            return;
+        }
+        self.tail_lag = 0;
+        let dt = self.dt;
+        let (lo, n) = (self.tail, self.particles.n_local);
+        let p = &mut self.particles;
+        p.x[lo..n]
+            .par_chunks_mut(CHUNK)
+            .zip(p.y[lo..n].par_chunks_mut(CHUNK))
+            .zip(p.vx[lo..n].par_chunks(CHUNK))
+            .zip(p.vy[lo..n].par_chunks(CHUNK))
+            .for_each(|(((x, y), vx), vy)| {
+                // Blocks of 64 discs, the steps innermost-but-one: the additions of one disc stay
+                // in order, those of different discs vectorise.
+                for b in (0..x.len()).step_by(64) {
+                    let e = (b + 64).min(x.len());
+                    let mut cx = [0.0f64; 64];
+                    let mut cy = [0.0f64; 64];
+                    for k in b..e {
+                        cx[k - b] = dt * vx[k];
+                        cy[k - b] = dt * vy[k];
+                    }
+                    for _ in 0..lag {
+                        for k in b..e {
+                            x[k] += cx[k - b];
+                            y[k] += cy[k - b];
+                        }
+                    }
+                }
+            });
+    }
+
+    /// Whether disc `i` may sit in the tail.
+    fn tail_eligible(&self, i: usize) -> bool {
+        let p = &self.particles;
+        if !(p.frozen[i] && p.vx[i] == 0.0 && p.omega[i] == 0.0) {
+            return false;
+        }
+        match self.walls.lateral {
+            Lateral::Walls { width } => {
+                let r = self.disc.radius();
+                p.x[i] >= r && p.x[i] <= width - r
+            }
+            _ => true,
+        }
+    }
+
+    /// Recompute the tail after a rebuild: the maximal run of eligible discs at the end of the
+    /// store (none unless [`World::defer_tail`]). Tail discs get the +0 kick the plain path
+    /// gives them (which only turns a −0 velocity into +0), so that skipping later kicks is
+    /// exact. A pure function of the stored state, so a restored checkpoint finds the same tail.
+    pub fn settle_tail(&mut self) {
+        let n = self.particles.n_local;
+        debug_assert_eq!(self.tail_lag, 0);
+        if !self.defer_tail {
+            self.tail = n;
+            return;
+        }
+        let mut t = n;
+        while t > 0 && self.tail_eligible(t - 1) {
+            t -= 1;
+        }
+        // Idempotent, so the whole tail (a re-sort may have moved old tail discs anywhere).
+        let p = &mut self.particles;
+        for i in t..n {
+            p.vx[i] += 0.0;
+            p.vy[i] += 0.0;
+            p.omega[i] += 0.0;
+        }
+        self.tail = t;
+    }
+
+    /// Index up to which a rebuild must look, given the new frontier height `frozen_above` [m]:
+    /// the tail's discs at or below it leave the tail (with everything before them). The tail is
+    /// in cell order from the last re-sort, so these are near its start; the scan is over the
+    /// tail's heights only.
+    pub(crate) fn rebuild_limit(&self, frozen_above: f64) -> usize {
+        let p = &self.particles;
+        let n = p.n_local;
+        let lo = self.tail.min(n);
+        match (lo..n).rev().find(|&k| p.y[k] <= frozen_above) {
+            Some(k) => k + 1,
+            None => lo,
+        }
+    }
+}
