@@ -306,6 +306,7 @@ impl NeighborList {
         let (x, y, id, frozen) = (&p.x, &p.y, &p.id, &p.frozen);
         let (xs, ys, fs) = (&self.xs, &self.ys, &self.fs);
         let members = &self.perm;
+        let cell_of = &self.cell_of;
         self.chunks
             .par_iter_mut()
             .enumerate()
@@ -322,39 +323,53 @@ impl NeighborList {
                         continue;
                     }
                     let (xi, yi) = (x[i], y[i]);
-                    let (cx, cy) = g.cell_xy(xi, yi);
                     let old_i = carry.old_index(i);
+                    // The cell binned for this disc (indexed by its index at binning time).
+                    let cell = cell_of[old_i] as usize;
+                    let (cx, cy) = (cell % g.nx, cell / g.nx);
+                    let contacts = carry.contacts_of(old_i);
+                    let scan = |a: usize, b: usize, chunk: &mut ListChunk| {
+                        for k in a..b {
+                            if fs[k] {
+                                continue;
+                            }
+                            let mut ddx = xs[k] - xi;
+                            if let Some(w) = g.period {
+                                ddx = min_image(ddx, w);
+                            }
+                            let ddy = ys[k] - yi;
+                            if ddx * ddx + ddy * ddy < cut2 {
+                                let j = if sorted { k } else { members[k] as usize };
+                                if j == i {
+                                    continue;
+                                }
+                                chunk.nbr.push(j as u32);
+                                chunk.xi.push(contacts.get(&carry, old_i, id[j]));
+                            }
+                        }
+                    };
                     for dy in -1i64..=1 {
                         let ny = cy as i64 + dy;
                         if ny < 0 || ny >= g.ny as i64 {
                             continue;
                         }
-                        for dx in -1i64..=1 {
-                            let mut nx = cx as i64 + dx;
-                            if g.period.is_some() {
-                                nx = nx.rem_euclid(g.nx as i64);
-                            } else if nx < 0 || nx >= g.nx as i64 {
-                                continue;
-                            }
-                            let cell = ny as usize * g.nx + nx as usize;
-                            let (a, b) = (cell_start[cell] as usize, cell_start[cell + 1] as usize);
-                            for k in a..b {
-                                if fs[k] {
-                                    continue;
-                                }
-                                let mut ddx = xs[k] - xi;
-                                if let Some(w) = g.period {
-                                    ddx = min_image(ddx, w);
-                                }
-                                let ddy = ys[k] - yi;
-                                if ddx * ddx + ddy * ddy < cut2 {
-                                    let j = if sorted { k } else { members[k] as usize };
-                                    if j == i {
-                                        continue;
-                                    }
-                                    chunk.nbr.push(j as u32);
-                                    chunk.xi.push(carry.lookup(old_i, id[j]));
-                                }
+                        let row = ny as usize * g.nx;
+                        if g.period.is_none() || (cx >= 1 && cx + 1 < g.nx) {
+                            // The row's three cells are one run of the cell-ordered arrays.
+                            let (c0, c1) = (cx.saturating_sub(1), (cx + 1).min(g.nx - 1));
+                            scan(
+                                cell_start[row + c0] as usize,
+                                cell_start[row + c1 + 1] as usize,
+                                chunk,
+                            );
+                        } else {
+                            for dx in -1i64..=1 {
+                                let nx = (cx as i64 + dx).rem_euclid(g.nx as i64) as usize;
+                                scan(
+                                    cell_start[row + nx] as usize,
+                                    cell_start[row + nx + 1] as usize,
+                                    chunk,
+                                );
                             }
                         }
                     }

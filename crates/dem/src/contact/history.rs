@@ -45,4 +45,60 @@ impl Carry<'_> {
         }
         0.0
     }
+
+    /// The touching entries (ξ ≠ 0) of old disc `old_i`, gathered once per disc so that each of
+    /// its new entries is matched against a few ids instead of rescanning the old list.
+    #[inline]
+    pub fn contacts_of(&self, old_i: usize) -> OldContacts {
+        let mut out = OldContacts::default();
+        let Some(chunk) = self.old.get(old_i / CHUNK) else {
+            return out;
+        };
+        let k = old_i % CHUNK;
+        if k + 1 >= chunk.start.len() {
+            return out;
+        }
+        for e in chunk.start[k] as usize..chunk.start[k + 1] as usize {
+            let xi = chunk.xi[e];
+            if xi != 0.0 {
+                if out.len == OldContacts::CAP {
+                    out.overflow = true;
+                    break;
+                }
+                out.ids[out.len] = self.old_ids[chunk.nbr[e] as usize];
+                out.xi[out.len] = xi;
+                out.len += 1;
+            }
+        }
+        out
+    }
+}
+
+/// Up to [`OldContacts::CAP`] (id, ξ) of one disc's previous contacts.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct OldContacts {
+    ids: [u32; Self::CAP],
+    xi: [f64; Self::CAP],
+    len: usize,
+    overflow: bool,
+}
+
+impl OldContacts {
+    /// More contacts than a disc can have without overlapping beyond the run's limit.
+    pub const CAP: usize = 12;
+
+    /// The ξ of the previous contact with the disc of stable id `id_j`, or 0 (falls back to the
+    /// old list when the disc had more than [`OldContacts::CAP`] contacts).
+    #[inline]
+    pub fn get(&self, carry: &Carry, old_i: usize, id_j: u32) -> f64 {
+        if self.overflow {
+            return carry.lookup(old_i, id_j);
+        }
+        for k in 0..self.len {
+            if self.ids[k] == id_j {
+                return self.xi[k];
+            }
+        }
+        0.0
+    }
 }
