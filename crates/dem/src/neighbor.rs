@@ -81,6 +81,9 @@ pub struct NeighborList {
     pub builds: u64,
     /// Discs frozen in free flight at the last rebuild.
     pub frozen: usize,
+    /// Cell height of the last re-sort [m] (+∞ until one): discs later in the store lie in the
+    /// same or a higher row of that sort's grid.
+    pub sorted_cell_height: f64,
     spare: Vec<ListChunk>,
     cell_start: Vec<u32>,
     cell_of: Vec<u32>,
@@ -107,6 +110,7 @@ impl NeighborList {
         Ok(NeighborList {
             skin,
             diameter,
+            sorted_cell_height: f64::INFINITY,
             ..Default::default()
         })
     }
@@ -148,6 +152,7 @@ impl NeighborList {
         self.grid = self.make_grid(p, n_all, period)?;
         self.bin(p, n);
         if sorted {
+            self.sorted_cell_height = self.grid.ch;
             self.old_ids.clear();
             self.old_ids.extend_from_slice(&p.id);
             p.permute(&self.perm, &mut self.permute);
@@ -241,12 +246,15 @@ impl NeighborList {
     /// `cell_start` where each cell's run begins.
     fn bin(&mut self, p: &Particles, n: usize) {
         let g = self.grid;
-        let ncell = g.nx * g.ny;
         self.cell_of.clear();
         self.cell_of.extend((0..n).map(|i| {
             let (cx, cy) = g.cell_xy(p.x[i], p.y[i]);
             (cy * g.nx + cx) as u32
         }));
+        // Only the rows up to one above the highest binned disc can be read by the list build
+        // (the grid also spans the deferred tail, which is not binned).
+        let top_row = self.cell_of.iter().max().map_or(0, |&c| c as usize / g.nx);
+        let ncell = ((top_row + 2) * g.nx).min(g.nx * g.ny);
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
         for &c in &self.cell_of {

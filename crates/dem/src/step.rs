@@ -142,14 +142,15 @@ impl Pipeline {
         w.free_shift = crate::math::Vec2::ZERO;
         // A re-sort looks at every disc (and rebuilds the tail from scratch); the other rebuilds
         // leave alone the part of the tail that stays frozen.
-        let limit = if w.neighbors.sorts_next() {
+        let sorts = w.neighbors.sorts_next();
+        let limit = if sorts {
             w.particles.n_local
         } else {
             w.rebuild_limit(w.frozen_above)
         };
         w.neighbors
             .rebuild(&mut w.particles, period, w.frozen_above, limit)?;
-        w.settle_tail();
+        w.settle_tail(limit, sorts);
         check_escape(w)?;
         w.walls.rebuild(
             &w.particles,

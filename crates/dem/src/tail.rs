@@ -82,27 +82,31 @@ impl World {
         }
     }
 
-    /// Recompute the tail after a rebuild: the maximal run of eligible discs at the end of the
-    /// store (none unless [`World::defer_tail`]). Tail discs get the +0 kick the plain path
-    /// gives them (which only turns a −0 velocity into +0), so that skipping later kicks is
-    /// exact. A pure function of the stored state, so a restored checkpoint finds the same tail.
-    pub fn settle_tail(&mut self) {
+    /// Recompute the tail after a rebuild that looked at discs `0..limit` (re-sorting or not):
+    /// the maximal run of eligible discs at the end of the store (none unless
+    /// [`World::defer_tail`]); discs from `limit` on are still eligible, so only the ones before
+    /// are examined. After a re-sort the tail's discs get the +0 kick the plain path gives them
+    /// (it only turns a −0 velocity into +0; discs that were ever outside the tail have had it),
+    /// so that skipping later kicks is exact. A pure function of the stored state when called
+    /// with `limit = n_local`, so a restored checkpoint finds the same tail.
+    pub fn settle_tail(&mut self, limit: usize, sorted: bool) {
         let n = self.particles.n_local;
         debug_assert_eq!(self.tail_lag, 0);
         if !self.defer_tail {
             self.tail = n;
             return;
         }
-        let mut t = n;
+        let mut t = limit.min(n);
         while t > 0 && self.tail_eligible(t - 1) {
             t -= 1;
         }
-        // Idempotent, so the whole tail (a re-sort may have moved old tail discs anywhere).
-        let p = &mut self.particles;
-        for i in t..n {
-            p.vx[i] += 0.0;
-            p.vy[i] += 0.0;
-            p.omega[i] += 0.0;
+        if sorted {
+            let p = &mut self.particles;
+            for i in t..n {
+                p.vx[i] += 0.0;
+                p.vy[i] += 0.0;
+                p.omega[i] += 0.0;
+            }
         }
         self.tail = t;
     }
@@ -115,9 +119,18 @@ impl World {
         let p = &self.particles;
         let n = p.n_local;
         let lo = self.tail.min(n);
-        match (lo..n).rev().find(|&k| p.y[k] <= frozen_above) {
-            Some(k) => k + 1,
-            None => lo,
+        // Past a disc more than a (last re-sort's) row above the frontier, every later disc is
+        // in that row or higher, hence above the frontier too: stop there.
+        let stop = frozen_above + self.neighbors.sorted_cell_height + 1e-9 * self.disc.diameter;
+        let mut limit = lo;
+        for k in lo..n {
+            let y = p.y[k];
+            if y <= frozen_above {
+                limit = k + 1;
+            } else if y > stop {
+                break;
+            }
         }
+        limit
     }
 }
