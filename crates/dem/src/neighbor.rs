@@ -137,11 +137,6 @@ impl NeighborList {
         let n_all = p.n_local;
         let n = limit.min(n_all);
         let sorted = self.sorts_next();
-        if sorted && n != n_all {
-            return Err(DemError::Setup(
-                "a re-sorting neighbour rebuild must look at every disc".into(),
-            ));
-        }
         if let Some(w) = period {
             for x in p.x[..n].iter_mut() {
                 *x = x.rem_euclid(w);
@@ -155,6 +150,7 @@ impl NeighborList {
             self.sorted_cell_height = self.grid.ch;
             self.old_ids.clear();
             self.old_ids.extend_from_slice(&p.id);
+            // The tail keeps its places (it is in cell order from an earlier re-sort).
             p.permute(&self.perm, &mut self.permute);
         }
         let mut frozen = n_all - n;
@@ -324,6 +320,11 @@ impl NeighborList {
                 chunk.start.clear();
                 chunk.nbr.clear();
                 chunk.xi.clear();
+                if lo >= n {
+                    // All in the tail: no entries.
+                    chunk.start.resize(hi - lo + 1, 0);
+                    return;
+                }
                 chunk.start.push(0);
                 for i in lo..hi {
                     if i >= n || frozen[i] {

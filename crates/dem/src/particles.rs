@@ -126,12 +126,14 @@ impl Particles {
 
     /// Reorder every per-disc array so that new entry `k` is old entry `perm[k]`.
     /// `scratch` is reused between calls so re-sorting allocates nothing once warm.
+    /// A `perm` shorter than the store permutes its first `perm.len()` entries among themselves
+    /// (it must map `0..perm.len()` onto itself) and leaves the rest in place.
     pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
-        debug_assert_eq!(perm.len(), self.len());
-        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+        debug_assert!(perm.len() <= self.len());
+        fn apply<T: Copy>(v: &mut [T], perm: &[u32], tmp: &mut Vec<T>) {
             tmp.clear();
             tmp.extend(perm.iter().map(|&p| v[p as usize]));
-            std::mem::swap(v, tmp);
+            v[..perm.len()].copy_from_slice(tmp);
         }
         let s = scratch;
         apply(&mut self.x, perm, &mut s.f);

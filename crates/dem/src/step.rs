@@ -86,7 +86,7 @@ impl Pipeline {
             tol2: (1e-11 * w.disc.diameter).powi(2),
         };
         // Discs from `active` on are the deferred tail (tail.rs): not touched until synced.
-        let active = w.tail.min(w.particles.n_local);
+        let active = w.active_end();
         let drift = integrate::kick_drift(&mut w.particles, active, hm, hi, dt, frontier);
         if active < w.particles.n_local {
             w.tail_lag += 1;
@@ -117,7 +117,8 @@ impl Pipeline {
         let t3 = self.tick();
 
         // 4. Half kick with the new forces.
-        integrate::kick(&mut w.particles, w.tail, hm, hi);
+        let active = w.active_end();
+        integrate::kick(&mut w.particles, active, hm, hi);
         let t4 = self.tick();
         self.timers.integrate += (t1 - t0) + (t4 - t3);
         self.timers.neighbor += t2 - t1;
@@ -142,12 +143,9 @@ impl Pipeline {
         w.free_shift = crate::math::Vec2::ZERO;
         // A re-sort looks at every disc (and rebuilds the tail from scratch); the other rebuilds
         // leave alone the part of the tail that stays frozen.
+        // The tail (tail.rs) is left out of every rebuild but the discs that must leave it.
         let sorts = w.neighbors.sorts_next();
-        let limit = if sorts {
-            w.particles.n_local
-        } else {
-            w.rebuild_limit(w.frozen_above)
-        };
+        let limit = w.rebuild_limit(w.frozen_above);
         w.neighbors
             .rebuild(&mut w.particles, period, w.frozen_above, limit)?;
         w.settle_tail(limit, sorts);
@@ -168,9 +166,10 @@ impl Pipeline {
         let d = w.disc.diameter;
         let period = w.walls.lateral.period();
         let t0 = self.tick();
+        let active = w.active_end();
         pair_forces(
             &mut w.particles,
-            w.tail,
+            active,
             &mut w.neighbors.chunks,
             &w.pair,
             d,

@@ -24,6 +24,17 @@ impl World {
         self.tail
     }
 
+    /// Discs `0..active_end()` are integrated and get pair forces at each step: all of them, or
+    /// all but the tail when [`World::defer_tail`] is on.
+    pub fn active_end(&self) -> usize {
+        let n = self.particles.n_local;
+        if self.defer_tail {
+            self.tail.min(n)
+        } else {
+            n
+        }
+    }
+
     /// Steps the tail has not been drifted for (see [`World::sync_tail`]).
     pub fn tail_lag(&self) -> u64 {
         self.tail_lag
@@ -92,10 +103,6 @@ impl World {
     pub fn settle_tail(&mut self, limit: usize, sorted: bool) {
         let n = self.particles.n_local;
         debug_assert_eq!(self.tail_lag, 0);
-        if !self.defer_tail {
-            self.tail = n;
-            return;
-        }
         let mut t = limit.min(n);
         while t > 0 && self.tail_eligible(t - 1) {
             t -= 1;

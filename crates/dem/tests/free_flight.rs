@@ -144,7 +144,7 @@ fn tail_run(defer: bool, lateral: Lateral, sync_every: usize) -> (World, usize) 
     let mut most_deferred = 0;
     for k in 0..3000 {
         pipe.step(&mut w).unwrap();
-        most_deferred = most_deferred.max(w.len() - w.tail_start());
+        most_deferred = most_deferred.max(w.len() - w.active_end());
         if sync_every > 0 && k % sync_every == 0 {
             w.sync_tail();
         }
