@@ -52,26 +52,22 @@ impl World {
         let dt = self.dt;
         let (lo, n) = (self.tail, self.particles.n_local);
         let p = &mut self.particles;
-        p.x[lo..n]
+        // Tail discs have vx = +0 exactly (eligibility and the +0 kick), so x + Δt·vx = x: only
+        // x2 moves.
+        p.y[lo..n]
             .par_chunks_mut(CHUNK)
-            .zip(p.y[lo..n].par_chunks_mut(CHUNK))
-            .zip(p.vx[lo..n].par_chunks(CHUNK))
             .zip(p.vy[lo..n].par_chunks(CHUNK))
-            .for_each(|(((x, y), vx), vy)| {
-                // Blocks of 64 discs, the steps innermost-but-one: the additions of one disc stay
+            .for_each(|(y, vy)| {
+                // Blocks of 64 discs, the steps outside the discs: the additions of one disc stay
                 // in order, those of different discs vectorise.
-                for b in (0..x.len()).step_by(64) {
-                    let e = (b + 64).min(x.len());
-                    let mut cx = [0.0f64; 64];
-                    let mut cy = [0.0f64; 64];
-                    for k in b..e {
-                        cx[k - b] = dt * vx[k];
-                        cy[k - b] = dt * vy[k];
+                for (yb, vb) in y.chunks_mut(64).zip(vy.chunks(64)) {
+                    let mut c = [0.0f64; 64];
+                    for (ci, v) in c.iter_mut().zip(vb) {
+                        *ci = dt * v;
                     }
                     for _ in 0..lag {
-                        for k in b..e {
-                            x[k] += cx[k - b];
-                            y[k] += cy[k - b];
+                        for (yi, ci) in yb.iter_mut().zip(&c) {
+                            *yi += ci;
                         }
                     }
                 }
