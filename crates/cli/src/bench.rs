@@ -135,7 +135,22 @@ pub fn bench(
     let mut run =
         Run::with_pipeline(c, &pos, dem::Pipeline::with_clock(clock)).map_err(InputError::Case)?;
     let t1 = Instant::now();
-    while !run.advance(1000)? {}
+    let unit = run.case.diameter / run.case.v0;
+    let mut next_report = 60.0;
+    while !run.advance(1000)? {
+        // A line on stderr every minute for long cases (stdout stays the table).
+        let el = t1.elapsed().as_secs_f64();
+        if el >= next_report {
+            eprintln!(
+                "  {:.0} s: step {}, t̄ = {:.0}, {} discs not frozen",
+                el,
+                run.world.step,
+                run.world.time / unit,
+                run.world.len() - run.world.neighbors.frozen
+            );
+            next_report += 60.0;
+        }
+    }
     let secs = t1.elapsed().as_secs_f64();
     let n = run.world.len();
     let steps = run.world.step;
