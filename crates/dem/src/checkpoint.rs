@@ -237,9 +237,6 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     nb.frozen = nfrozen;
     nb.grid = grid;
     nb.chunks = chunks;
-    // Unknown after a restore: the tail scan then runs to its end (same result, slower) until the
-    // next re-sort.
-    nb.sorted_cell_height = f64::INFINITY;
     w.walls.set_candidates(cands);
     // The tail is a function of the stored state (tail.rs), so it is found again.
     w.tail = w.particles.n_local;

@@ -81,9 +81,6 @@ pub struct NeighborList {
     pub builds: u64,
     /// Discs frozen in free flight at the last rebuild.
     pub frozen: usize,
-    /// Cell height of the last re-sort [m] (+∞ until one): discs later in the store lie in the
-    /// same or a higher row of that sort's grid.
-    pub sorted_cell_height: f64,
     spare: Vec<ListChunk>,
     cell_start: Vec<u32>,
     cell_of: Vec<u32>,
@@ -110,7 +107,6 @@ impl NeighborList {
         Ok(NeighborList {
             skin,
             diameter,
-            sorted_cell_height: f64::INFINITY,
             ..Default::default()
         })
     }
@@ -147,7 +143,6 @@ impl NeighborList {
         self.grid = self.make_grid(p, n_all, period)?;
         self.bin(p, n);
         if sorted {
-            self.sorted_cell_height = self.grid.ch;
             self.old_ids.clear();
             self.old_ids.extend_from_slice(&p.id);
             // The tail keeps its places (it is in cell order from an earlier re-sort).

@@ -115,25 +115,16 @@ impl World {
     }
 
     /// Index up to which a rebuild must look, given the new frontier height `frozen_above` [m]:
-    /// the tail's discs at or below it leave the tail (with everything before them). The tail is
-    /// in cell order from the last re-sort, so these are near its start; the scan is over the
-    /// tail's heights only.
+    /// the tail's discs at or below it leave the tail (with everything before them). The whole
+    /// tail is scanned (one comparison per disc): after re-sorts that left the tail in place it
+    /// is made of runs sorted by different grids, so no early stop is safe.
     pub(crate) fn rebuild_limit(&self, frozen_above: f64) -> usize {
         let p = &self.particles;
         let n = p.n_local;
         let lo = self.tail.min(n);
-        // Past a disc more than a (last re-sort's) row above the frontier, every later disc is
-        // in that row or higher, hence above the frontier too: stop there.
-        let stop = frozen_above + self.neighbors.sorted_cell_height + 1e-9 * self.disc.diameter;
-        let mut limit = lo;
-        for k in lo..n {
-            let y = p.y[k];
-            if y <= frozen_above {
-                limit = k + 1;
-            } else if y > stop {
-                break;
-            }
+        match p.y[lo..n].iter().rposition(|&y| y <= frozen_above) {
+            Some(k) => lo + k + 1,
+            None => lo,
         }
-        limit
     }
 }
