@@ -10,7 +10,7 @@
 //! `bench/lammps.sh`, which runs LAMMPS on it and prints the ratio.
 
 use crate::commands::set_threads;
-use crate::config::{apply_set, InputError};
+use crate::config::{parse_case, InputError};
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use case::spec::{CaseFile, HeightFile, Sides};
@@ -86,16 +86,8 @@ impl BenchCase {
 /// The validated case of a benchmark, with `--set` overrides and the step count applied.
 /// Cases with a fixed step count (b1, dense) record no observables until the end.
 pub fn bench_case(which: BenchCase, steps: Option<u64>, sets: &[String]) -> Result<Case> {
-    let mut table = toml::Table::try_from(which.file()).context("benchmark case to TOML")?;
-    for s in sets {
-        apply_set(&mut table, s)?;
-    }
-    let file: CaseFile = toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| InputError::Toml {
-            path: format!("bench --case {}", which.name()),
-            message: e.to_string().trim().to_string(),
-        })?;
+    let text = toml::to_string(&which.file()).context("benchmark case to TOML")?;
+    let file = parse_case(&text, &format!("bench --case {}", which.name()), sets)?;
     let mut c = file.validate().map_err(InputError::Case)?;
     let dt = case::setup::time_step(&c).map_err(InputError::Case)?;
     if let Some(n) = steps.or(which.default_steps()) {

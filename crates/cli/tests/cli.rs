@@ -227,3 +227,43 @@ fn problem_a_quick_scale_matches_eq15_within_8_percent() {
     assert!((eq15 - 1.257).abs() < 1e-3, "Eq. 15 gives {eq15}");
     assert!((p / eq15 - 1.0).abs() < 0.08, "p̄_ss = {p}, Eq. 15 = {eq15}");
 }
+
+#[test]
+fn bench_runs_a_small_case_and_refuses_a_bad_override() {
+    let out = bin()
+        .args([
+            "bench",
+            "--case",
+            "dense",
+            "--steps",
+            "50",
+            "--threads",
+            "1",
+        ])
+        .args(["--set", "column.height=20", "--set", "column.width=20"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    for key in [
+        "discs",
+        "steps        50",
+        "ns/p-step",
+        "rebuilds",
+        "stages",
+        "integrate",
+    ] {
+        assert!(text.contains(key), "missing {key:?} in\n{text}");
+    }
+    let bad = bin()
+        .args(["bench", "--steps", "5", "--set", "run.skin=5"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("run.skin"), "{err}");
+}

@@ -19,7 +19,7 @@ fn bad(msg: impl Into<String>) -> DemError {
 
 /// Append the world's dynamic state to `out`.
 pub fn encode_state(w: &World, out: &mut Writer) {
-    // A deferred tail is stored with its positions brought up to date (exact at any time).
+    // A lagging tail is stored with its positions brought up to date (exact at any time).
     let synced;
     let w = if w.tail_lag() > 0 {
         let mut c = w.clone();

@@ -120,9 +120,9 @@ impl NeighborList {
     /// the list, carrying each pair's tangential history across by stable id. `period` is the
     /// lateral period for periodic sides (positions are wrapped into [0, period) first).
     /// Untouched discs above `frozen_above` [m] are frozen: they get no entries and appear in no
-    /// one's entries. Only discs `0..limit` are looked at; the rest (the deferred tail, see
-    /// `tail.rs`) must be frozen already and stays so. A re-sorting rebuild
-    /// ([`NeighborList::sorts_next`]) needs `limit = n_local`.
+    /// one's entries. Only discs `0..limit` are looked at, binned and (at a re-sort, see
+    /// [`NeighborList::sorts_next`]) permuted; the rest (the tail, see `tail.rs`) must be frozen
+    /// already and stays so, in place.
     pub fn rebuild(
         &mut self,
         p: &mut Particles,
@@ -139,7 +139,7 @@ impl NeighborList {
             }
         }
         // The grid spans every disc, tail included, so that the cells and hence every list are
-        // exactly those of a rebuild that looks at all discs (the deferred tail is exact).
+        // exactly those of a rebuild that looks at all discs.
         self.grid = self.make_grid(p, n_all, period)?;
         self.bin(p, n);
         if sorted {
@@ -243,7 +243,7 @@ impl NeighborList {
             (cy * g.nx + cx) as u32
         }));
         // Only the rows up to one above the highest binned disc can be read by the list build
-        // (the grid also spans the deferred tail, which is not binned).
+        // (the grid also spans the tail, which is not binned).
         let top_row = self.cell_of.iter().max().map_or(0, |&c| c as usize / g.nx);
         let ncell = ((top_row + 2) * g.nx).min(g.nx * g.ny);
         self.cell_start.clear();

@@ -21,7 +21,7 @@ pub struct PairStat {
 }
 
 /// Overwrite the force and torque of discs `0..n` with the sum of their pair contacts (discs
-/// from `n` on, the deferred tail, have no entries and keep their zero forces).
+/// from `n` on, a deferred tail, have no entries and keep their zero forces).
 /// `stats` receives one entry per chunk (resized as needed; no allocation once warm).
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces(

@@ -85,7 +85,7 @@ impl Pipeline {
             reach: w.disc.diameter * (1.0 + 1e-9),
             tol2: (1e-11 * w.disc.diameter).powi(2),
         };
-        // Discs from `active` on are the deferred tail (tail.rs): not touched until synced.
+        // Discs from `active` on are the tail, when its drift is deferred (tail.rs).
         let active = w.active_end();
         let drift = integrate::kick_drift(&mut w.particles, active, hm, hi, dt, frontier);
         if active < w.particles.n_local {
@@ -141,9 +141,8 @@ impl Pipeline {
             f64::INFINITY
         };
         w.free_shift = crate::math::Vec2::ZERO;
-        // A re-sort looks at every disc (and rebuilds the tail from scratch); the other rebuilds
-        // leave alone the part of the tail that stays frozen.
-        // The tail (tail.rs) is left out of every rebuild but the discs that must leave it.
+        // The tail (tail.rs) is left out of every rebuild, re-sorts included, but for the discs
+        // the frontier has reached.
         let sorts = w.neighbors.sorts_next();
         let limit = w.rebuild_limit(w.frozen_above);
         w.neighbors

@@ -1,14 +1,15 @@
-//! The deferred free-flight tail: frozen discs at the end of the store that are not touched at
-//! all between rebuilds.
+//! The free-flight tail: frozen discs at the end of the store that nothing touches between
+//! rebuilds.
 //!
 //! A frozen disc (see [`crate::neighbor`]) has no list entries and feels no force, so each step
-//! velocity Verlet only does x ← x + Δt·v for it (its kicks add +0). When
-//! [`World::defer_tail`] is on, the maximal run of such discs at the end of the store, the
-//! *tail*, is left out of the kicks, the drift, the pair pass and the rebuilds, and the steps it
-//! missed are replayed one by one by [`World::sync_tail`]: the same additions in the same order,
-//! so positions are bit for bit those of the plain path. After a re-sort by cell the tail is the
-//! top of the column, i.e. the free stream the front has not reached; it shrinks as the frontier
-//! moves up, and grows back at the next re-sort.
+//! velocity Verlet only does x ← x + Δt·v for it (its kicks add +0). The maximal run of such
+//! discs at the end of the store, the *tail*, is left out of the rebuilds (binning, re-sorts,
+//! wall candidates) on both paths, so they stay bit-identical. When [`World::defer_tail`] is on
+//! it is also left out of the kicks, the drift and the pair pass, and the steps it missed are
+//! replayed one by one by [`World::sync_tail`]: the same additions in the same order, so
+//! positions are bit for bit those of the plain path. After the first re-sort the tail is the top
+//! of the column, the free stream the front has not reached; it shrinks as the frontier moves up,
+//! and re-sorts (of the discs before it) let frozen discs join it again.
 //!
 //! Eligible for the tail: frozen, no lateral velocity and no spin (x stays fixed, so a disc clear
 //! of the side walls stays clear and needs no wall check), clear of both side walls.
@@ -90,8 +91,7 @@ impl World {
     }
 
     /// Recompute the tail after a rebuild that looked at discs `0..limit` (re-sorting or not):
-    /// the maximal run of eligible discs at the end of the store (none unless
-    /// [`World::defer_tail`]); discs from `limit` on are still eligible, so only the ones before
+    /// the maximal run of eligible discs at the end of the store; discs from `limit` on are still eligible, so only the ones before
     /// are examined. After a re-sort the tail's discs get the +0 kick the plain path gives them
     /// (it only turns a −0 velocity into +0; discs that were ever outside the tail have had it),
     /// so that skipping later kicks is exact. A pure function of the stored state when called

@@ -110,7 +110,7 @@ pub struct World {
     /// [`World::sync_tail`]. Default off; [`World::sync_tail`] must be called before reading
     /// positions when on.
     pub defer_tail: bool,
-    /// Start of the deferred tail (`n_local`: none).
+    /// Start of the tail (`n_local`: none), see `tail.rs`.
     pub(crate) tail: usize,
     /// Steps the tail has missed.
     pub(crate) tail_lag: u64,
