@@ -224,7 +224,12 @@ impl Run {
         Ok(run)
     }
 
-    /// Seconds per stage so far (zero without a stage clock).
+    /// Work counters of the pipeline so far (steps, rebuilds, disc-, entry- and contact-steps).
+    pub fn counters(&self) -> dem::Counters {
+        self.pipe.counters
+    }
+
+    /// Seconds spent per stage of the step, when the pipeline has a clock.
     pub fn timers(&self) -> dem::StageTimers {
         self.pipe.timers
     }

@@ -173,6 +173,14 @@ pub fn bench(
         nb.entries() as f64 / (n - nb.frozen).max(1) as f64,
         run.world.pair_contacts
     );
+    let k = run.counters();
+    let per = |x: u64| x as f64 / k.steps.max(1) as f64;
+    println!(
+        "per step     {:.0} discs integrated, {:.0} list entries, {:.0} touching pairs (means)",
+        per(k.disc_steps),
+        per(k.entry_steps),
+        per(k.contact_steps)
+    );
     let t = run.timers();
     println!(
         "stages       integrate {:.3} s, neighbour {:.3} s, pairs {:.3} s, walls+guards {:.3} s, observables+rest {:.3} s",

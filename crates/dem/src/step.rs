@@ -38,6 +38,12 @@ pub struct Counters {
     pub steps: u64,
     /// Neighbour rebuilds triggered by this pipeline.
     pub rebuilds: u64,
+    /// Sum over steps of the discs integrated (not in the deferred tail).
+    pub disc_steps: u64,
+    /// Sum over steps of the neighbour-list entries (each pair twice).
+    pub entry_steps: u64,
+    /// Sum over steps of the touching disc pairs.
+    pub contact_steps: u64,
 }
 
 impl Pipeline {
@@ -129,6 +135,9 @@ impl Pipeline {
         w.time = (w.step + 1) as f64 * dt;
         w.step += 1;
         self.counters.steps += 1;
+        self.counters.disc_steps += active as u64;
+        self.counters.entry_steps += w.neighbors.entries() as u64;
+        self.counters.contact_steps += w.pair_contacts;
         Ok(())
     }
 
