@@ -256,6 +256,10 @@ impl Run {
 
     /// Advance by at most `max_steps` steps (stopping at the end). Returns true when done.
     pub fn advance(&mut self, max_steps: u64) -> Result<bool, CaseError> {
+        dem::on_pool(|| self.advance_here(max_steps))
+    }
+
+    fn advance_here(&mut self, max_steps: u64) -> Result<bool, CaseError> {
         let mut k = 0;
         while k < max_steps && !self.done {
             self.pipe.step(&mut self.world)?;
