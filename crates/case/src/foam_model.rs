@@ -163,6 +163,7 @@ pub fn run_foam(c: &Case, model: ModelKind, elements: Option<usize>) -> Result<F
             dt,
             wall_seconds: start.elapsed().as_secs_f64(),
             neighbor_rebuilds: None,
+            peak_overlap_over_d: None,
             i0: i0(c),
             interval_t_bar: c.output_interval / c.t_bar_unit(),
         },

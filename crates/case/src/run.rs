@@ -407,6 +407,7 @@ impl Run {
             dt: w.dt,
             wall_seconds,
             neighbor_rebuilds: Some(w.neighbors.builds),
+            peak_overlap_over_d: Some(w.peak_overlap / w.disc.diameter),
             i0: self.i0,
             interval_t_bar: self.steps_per_output as f64 * w.dt / self.case.t_bar_unit(),
         };
@@ -429,6 +430,8 @@ pub struct RunInfo {
     pub wall_seconds: f64,
     /// Neighbour-list rebuilds (DEM only).
     pub neighbor_rebuilds: Option<u64>,
+    /// Largest contact overlap over D seen in the run (DEM only).
+    pub peak_overlap_over_d: Option<f64>,
     /// I_0 [N·s/m²] (finite columns).
     pub i0: Option<f64>,
     /// The nominal output interval in t̄ (selects the rows inside the steady window).
@@ -492,6 +495,7 @@ pub fn summarise(c: &Case, rows: &[Row], profiles: &[Profile], info: &RunInfo) -
             }
         }),
         neighbor_rebuilds: info.neighbor_rebuilds,
+        max_overlap_over_D: info.peak_overlap_over_d,
         p_bar_ss,
         p_bar_ss_eq15: eq15_p_bar(c),
         eps_d: c.eps_d(),
@@ -539,6 +543,9 @@ pub struct Summary {
     pub particle_steps_per_second: Option<f64>,
     /// Neighbour-list rebuilds (DEM only).
     pub neighbor_rebuilds: Option<u64>,
+    /// Largest contact overlap (disc–disc or disc–plane) over D in the run (DEM only): the
+    /// linear contact law is a fair model of sand only while this stays well below 1/2.
+    pub max_overlap_over_D: Option<f64>,
     /// p̄_ss: mean p̄ over the steady window.
     pub p_bar_ss: Option<f64>,
     /// The foam prediction of p̄_ss (Eq. 15 with Eq. 16 × `foam.modulus_scale`, ε_D with

@@ -442,6 +442,14 @@ fn print_summary(case: &Case, s: &case::Summary) {
     if let Some(w) = s.shock_width_over_D {
         println!("steady shock width w = {w:.2} D");
     }
+    if let Some(d) = s.max_overlap_over_D {
+        println!("largest contact overlap δ/D = {d:.3}");
+        if d > 0.5 {
+            println!(
+                "  note: a contact overlapped by more than D/2; the linear contact law is far outside its range there (overlaps grow with v̄0: lower column.normalised_velocity)"
+            );
+        }
+    }
 }
 
 /// `sandslug check`.

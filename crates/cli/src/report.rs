@@ -132,6 +132,14 @@ pub fn summary_rows(c: &Case, s: &Summary) -> Vec<SummaryRow> {
         opt(s.shock_width_over_D, 2),
         "–",
     ));
+    if s.max_overlap_over_D.is_some() {
+        rows.push(row(
+            "δ_max/D",
+            "largest contact overlap in the run",
+            opt(s.max_overlap_over_D, 3),
+            "–",
+        ));
+    }
     rows.push(row(
         "wall",
         "wall-clock time of the run",

@@ -42,6 +42,7 @@ pub fn encode_state(w: &World, out: &mut Writer) {
     out.f64(w.target.y_ref);
     out.u32(w.target_contacts);
     out.u64(w.pair_contacts);
+    out.f64(w.peak_overlap);
     out.f64(w.free_velocity.x);
     out.f64(w.free_velocity.y);
     out.f64(w.free_shift.x);
@@ -104,6 +105,7 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     );
     let target_contacts = r.u32("contacts")?;
     let pair_contacts = r.u64("contacts")?;
+    let peak_overlap = r.f64("peak overlap")?;
     let fv = Vec2::new(r.f64("free velocity")?, r.f64("free velocity")?);
     let fs = Vec2::new(r.f64("free shift")?, r.f64("free shift")?);
     let frozen_above = r.f64("frontier")?;
@@ -205,6 +207,7 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     w.target.y_ref = tyr;
     w.target_contacts = target_contacts;
     w.pair_contacts = pair_contacts;
+    w.peak_overlap = peak_overlap;
     w.free_velocity = fv;
     w.free_shift = fs;
     w.frozen_above = frozen_above;

@@ -214,6 +214,7 @@ impl Pipeline {
             }
         }
         w.pair_contacts = pairs / 2;
+        w.peak_overlap = w.peak_overlap.max(worst.max_overlap).max(wf.max_overlap.0);
         self.timers.walls += self.tick() - t1;
         let p: &Particles = &w.particles;
         if worst.max_overlap > limit {
@@ -299,11 +300,19 @@ fn frontier_height(w: &World) -> f64 {
     top + w.disc.diameter + 2.0 * w.neighbors.skin
 }
 
-/// A disc whose centre has crossed a plane it should be held back by.
+/// A disc that has gone through a plane it should be held back by.
+///
+/// The target and the side walls are half-spaces: a disc pressed into one until its centre is
+/// past the surface (overlap above R, which a dense column at high v̄0 can reach with the linear
+/// contact law) is still pushed back by it, and a disc listed near a plane has its overlap
+/// checked by the overlap guard in the force pass. So a disc has escaped only once its centre is
+/// farther past the surface than that guard allows (max_overlap_fraction·D − R): it then cannot
+/// have been checked against the plane.
 fn check_escape(w: &World) -> Result<(), DemError> {
     use crate::boundary::Lateral;
     let p = &w.particles;
-    let yt = w.target.y;
+    let margin = (w.max_overlap_fraction * w.disc.diameter - w.disc.radius()).max(0.0);
+    let yt = w.target.y - margin;
     let width = match w.walls.lateral {
         Lateral::Walls { width } => Some(width),
         _ => None,
@@ -312,7 +321,7 @@ fn check_escape(w: &World) -> Result<(), DemError> {
     for i in 0..w.tail.min(p.n_local) {
         let through = if p.y[i] < yt {
             "the target"
-        } else if width.is_some_and(|wd| p.x[i] < 0.0 || p.x[i] > wd) {
+        } else if width.is_some_and(|wd| p.x[i] < -margin || p.x[i] > wd + margin) {
             "a side wall"
         } else {
             continue;

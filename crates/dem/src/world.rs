@@ -105,6 +105,8 @@ pub struct World {
     pub always_rebuild: bool,
     /// Touching disc pairs in the current step.
     pub pair_contacts: u64,
+    /// Largest overlap of any contact (disc–disc or disc–plane) so far [m].
+    pub peak_overlap: f64,
     /// Defer the drift of the frozen tail of the store (see `tail.rs`): exact, and much cheaper
     /// for long free-flight columns, but positions of the tail are current only after
     /// [`World::sync_tail`]. Default off; [`World::sync_tail`] must be called before reading
@@ -200,6 +202,7 @@ impl World {
             target_contacts: 0,
             free_velocity: spec.velocities.first().copied().unwrap_or_default(),
             free_shift: Vec2::ZERO,
+            peak_overlap: 0.0,
             frozen_above: f64::INFINITY,
             free_flight: true,
             always_rebuild: false,

@@ -7,7 +7,7 @@ use dem::*;
 /// Run until the contact has ended; return the world and the time the contact ended, found by
 /// linear interpolation of the overlap between the last step in contact and the first step out
 /// (the contact starts at t = 0: the bodies touch exactly then).
-fn collide(mut w: World, overlap: impl Fn(&World) -> f64) -> (World, f64) {
+fn collide(mut w: World, mut overlap: impl FnMut(&World) -> f64) -> (World, f64) {
     let mut pipe = Pipeline::new();
     let mut prev = overlap(&w);
     let mut started = false;
@@ -156,4 +156,44 @@ fn oblique_sticking_impact_spins_the_disc_up_as_the_closed_form_says() {
     );
     let slip = p.vx[0] + r * p.omega[0];
     assert!((slip / -vt - 1.0).abs() < 2e-3);
+}
+
+/// The target is a half-space: a disc striking it so fast that its centre passes the surface
+/// (peak overlap v/ω_0 > R for an undamped contact) is pushed back out like any other, with the
+/// closed-form peak overlap and restitution; only a disc farther past the surface than the
+/// overlap guard allows counts as escaped.
+#[test]
+fn a_disc_pressed_past_the_target_surface_is_pushed_back() {
+    let pos = vec![Vec2::new(5.0 * D, 0.5 * D)];
+    let mut s = spec(
+        pos,
+        vec![Vec2::ZERO],
+        1.0,
+        0.0,
+        Lateral::Walls { width: 10.0 * D },
+    );
+    s.dt /= 20.0;
+    s.max_overlap_fraction = 0.9;
+    // A small skin, so that the lists are rebuilt (and escapes checked) while the centre is
+    // below the surface.
+    s.skin = 0.1 * D;
+    let m = s.disc.mass();
+    let omega0 = (s.kn / m).sqrt();
+    // Peak overlap 0.7 D: the centre ends 0.2 D below the surface.
+    let v = 0.7 * D * omega0;
+    s.velocities = vec![Vec2::new(0.0, -v)];
+    let w = World::new(s).unwrap();
+    let mut peak = 0.0f64;
+    let (w, _) = collide(w, |w| {
+        let ov = target_overlap(w);
+        peak = peak.max(ov);
+        ov
+    });
+    assert!(
+        (peak / (0.7 * D) - 1.0).abs() < 2e-3,
+        "peak overlap {} D",
+        peak / D
+    );
+    assert!((w.particles.vy[0] / v - 1.0).abs() < 2e-3, "e = 1 rebound");
+    assert!(w.particles.y[0] > 0.5 * D);
 }
