@@ -187,7 +187,27 @@ pub struct Interrupted {
     pub message: String,
 }
 
+/// A closed standard output (`sandslug sweep S --dry-run | head -2`) ends the program quietly
+/// with the shell's status for SIGPIPE (128 + 13) instead of a panic message: Rust ignores
+/// SIGPIPE, so `println!` panics on the EPIPE write error.
+fn quiet_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let p = info.payload();
+        let msg = p
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| p.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if msg.starts_with("failed printing to stdout") && msg.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default(info)
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_broken_pipe();
     let cli = Cli::parse();
     let res = match cli.command {
         Command::Run {

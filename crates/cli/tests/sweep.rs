@@ -386,3 +386,27 @@ fn every_example_sweep_validates() {
     }
     assert!(n >= 2);
 }
+
+/// `sandslug sweep S --dry-run | head -1`: a reader that goes away ends the listing quietly
+/// (the SIGPIPE status 141), not with a panic message on stderr.
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let mut child = bin()
+        .arg("sweep")
+        .arg(fixtures().join("paper_14a_subset.toml"))
+        .arg("--dry-run")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the read end before the child writes anything.
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        matches!(o.status.code(), Some(141) | Some(0)),
+        "{:?}",
+        o.status
+    );
+}
