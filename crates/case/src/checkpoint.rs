@@ -174,6 +174,9 @@ impl Run {
             )),
         };
         let steady_tol = read_opt(&mut r, "steady")?;
+        if !(last_impulse.is_finite() && initial_energy.is_finite()) {
+            return Err(bad("non-finite impulse or energy cursor in the checkpoint"));
+        }
         if next_profile > self.case.profile_times.len()
             || next_snapshot > self.case.snapshot_times.len()
         {

@@ -118,10 +118,11 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
         )));
     }
     let id = r.u32s("ids")?;
-    let mut arrays = Vec::with_capacity(10);
-    for name in [
+    let names = [
         "x", "y", "vx", "vy", "omega", "fx", "fy", "tq", "x_ref", "y_ref",
-    ] {
+    ];
+    let mut arrays = Vec::with_capacity(names.len());
+    for name in names {
         arrays.push(r.f64s(name)?);
     }
     let flat = r.f64s("wall history")?;
@@ -141,6 +142,46 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
             return Err(bad(format!("disc id {i} out of range or repeated")));
         }
     }
+    // Values, not only sizes: a state that frames and checksums correctly (a hand-edited or
+    // foreign file) must still describe a world the engine can step.
+    if time.to_bits() != (step as f64 * dt).to_bits() {
+        return Err(bad(format!(
+            "checkpoint time {time:e} s is not its step {step} × Δt"
+        )));
+    }
+    let scalars = [
+        ("side force", side_force),
+        ("target impulse", imp_t),
+        ("side impulse", imp_s),
+        ("target position", ty),
+        ("target velocity", tv),
+        ("target force", tf),
+        ("target reference position", tyr),
+        ("free-stream velocity", fv.x),
+        ("free-stream velocity", fv.y),
+        ("free-stream shift", fs.x),
+        ("free-stream shift", fs.y),
+    ];
+    if let Some((name, v)) = scalars.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(bad(format!("non-finite {name} ({v}) in the checkpoint")));
+    }
+    if !(peak_overlap.is_finite() && peak_overlap >= 0.0) || frozen_above.is_nan() {
+        return Err(bad("bad peak overlap or frontier height in the checkpoint"));
+    }
+    for (name, a) in names.iter().zip(&arrays) {
+        if let Some(i) = a.iter().position(|v| !v.is_finite()) {
+            return Err(bad(format!(
+                "non-finite {name} of disc {} ({}) in the checkpoint",
+                id[i], a[i]
+            )));
+        }
+    }
+    if let Some(k) = flat.iter().position(|v| !v.is_finite()) {
+        return Err(bad(format!(
+            "non-finite wall history of disc {} in the checkpoint",
+            id[k / N_WALLS]
+        )));
+    }
     let skin = r.f64("skin")?;
     if skin.to_bits() != w.neighbors.skin.to_bits() {
         return Err(bad("checkpoint skin differs from the case's"));
@@ -155,7 +196,12 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     );
     let (nx, ny) = (r.u64("grid")? as usize, r.u64("grid")? as usize);
     let period = r.f64("grid")?;
-    if nx == 0 || ny == 0 || nx.saturating_mul(ny) > 4 * n + 64 || !(cw > 0.0 && ch > 0.0) {
+    if nx == 0
+        || ny == 0
+        || nx.saturating_mul(ny) > 4 * n + 64
+        || !(cw > 0.0 && ch > 0.0 && cw.is_finite() && ch.is_finite())
+        || !(x0.is_finite() && y0.is_finite())
+    {
         return Err(bad("bad neighbour grid"));
     }
     let grid = Grid {
@@ -182,7 +228,14 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
             && start.windows(2).all(|s| s[0] <= s[1])
             && start[len] as usize == nbr.len()
             && xi.len() == nbr.len()
-            && nbr.iter().all(|&j| (j as usize) < n);
+            && nbr.iter().all(|&j| (j as usize) < n)
+            && xi.iter().all(|v| v.is_finite())
+            && (0..len).all(|k| {
+                let i = (c * CHUNK + k) as u32;
+                nbr[start[k] as usize..start[k + 1] as usize]
+                    .iter()
+                    .all(|&j| j != i)
+            });
         if !ok {
             return Err(bad(format!("damaged neighbour list in chunk {c}")));
         }

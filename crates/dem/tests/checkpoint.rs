@@ -78,3 +78,39 @@ fn damaged_states_are_refused() {
     let e = dem::checkpoint::decode_state(&mut small, &mut Reader::new(&saved)).unwrap_err();
     assert!(e.to_string().contains("discs"), "{e}");
 }
+
+#[test]
+fn states_with_impossible_values_are_refused() {
+    let mut a = world(Lateral::Walls { width: 20.0 * D }, TargetKind::Fixed);
+    let mut p = Pipeline::new();
+    for _ in 0..200 {
+        p.step(&mut a).unwrap();
+    }
+    let refused = |edit: &dyn Fn(&mut World), expect: &str| {
+        let mut bad = a.clone();
+        edit(&mut bad);
+        let bytes = state_bits(&bad);
+        let mut b = world(Lateral::Walls { width: 20.0 * D }, TargetKind::Fixed);
+        let e = dem::checkpoint::decode_state(&mut b, &mut Reader::new(&bytes)).unwrap_err();
+        assert!(e.to_string().contains(expect), "{expect}: {e}");
+    };
+    // The untouched state is accepted, so the edits below are what is refused.
+    let mut b = world(Lateral::Walls { width: 20.0 * D }, TargetKind::Fixed);
+    dem::checkpoint::decode_state(&mut b, &mut Reader::new(&state_bits(&a))).unwrap();
+    refused(&|w| w.particles.vx[3] = f64::NAN, "non-finite vx");
+    refused(&|w| w.particles.y[0] = f64::INFINITY, "non-finite y");
+    refused(&|w| w.particles.wall_xi[5][1] = f64::NAN, "wall history");
+    refused(&|w| w.target.v = f64::NAN, "target velocity");
+    refused(&|w| w.time += w.dt, "not its step");
+    refused(
+        &|w| {
+            let c = &mut w.neighbors.chunks[0];
+            let k = (0..c.start.len() - 1)
+                .find(|&k| c.start[k + 1] > c.start[k])
+                .expect("a disc with neighbours");
+            let e = c.start[k] as usize;
+            c.nbr[e] = k as u32;
+        },
+        "damaged neighbour list",
+    );
+}
