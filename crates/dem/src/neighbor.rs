@@ -306,6 +306,7 @@ impl NeighborList {
         let (xs, ys, fs) = (&self.xs, &self.ys, &self.fs);
         let members = &self.perm;
         let cell_of = &self.cell_of;
+        let period = g.period.unwrap_or(f64::INFINITY);
         self.chunks
             .par_iter_mut()
             .enumerate()
@@ -333,17 +334,33 @@ impl NeighborList {
                     let (cx, cy) = (cell % g.nx, cell / g.nx);
                     let contacts = carry.contacts_of(old_i);
                     let scan = |a: usize, b: usize, chunk: &mut ListChunk| {
-                        for k in a..b {
-                            if fs[k] {
-                                continue;
+                        // Candidates in blocks of BLOCK: the distance test writes each
+                        // candidate's slot and advances the count by the test's outcome (no
+                        // branch to mispredict on the ~1 in 3 that pass), then the hits are
+                        // listed in slot order, so the list is the same as a branchy scan's.
+                        const BLOCK: usize = 32;
+                        let mut hits = [0u32; BLOCK];
+                        let (xr, yr, fr) = (&xs[a..b], &ys[a..b], &fs[a..b]);
+                        for base in (0..xr.len()).step_by(BLOCK) {
+                            let end = (base + BLOCK).min(xr.len());
+                            let mut cnt = 0usize;
+                            for ((k, (&xk, &yk)), &fk) in (base..end)
+                                .zip(xr[base..end].iter().zip(&yr[base..end]))
+                                .zip(&fr[base..end])
+                            {
+                                // An infinite period leaves ddx as it is.
+                                let ddx = min_image(xk - xi, period);
+                                let ddy = yk - yi;
+                                let hit = (ddx * ddx + ddy * ddy < cut2) & !fk;
+                                hits[cnt % BLOCK] = (a + k) as u32;
+                                cnt += hit as usize;
                             }
-                            let mut ddx = xs[k] - xi;
-                            if let Some(w) = g.period {
-                                ddx = min_image(ddx, w);
-                            }
-                            let ddy = ys[k] - yi;
-                            if ddx * ddx + ddy * ddy < cut2 {
-                                let j = if sorted { k } else { members[k] as usize };
+                            for &k in &hits[..cnt] {
+                                let j = if sorted {
+                                    k as usize
+                                } else {
+                                    members[k as usize] as usize
+                                };
                                 if j == i {
                                     continue;
                                 }
