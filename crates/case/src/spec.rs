@@ -679,7 +679,7 @@ impl CaseFile {
         f.run.profile_times_t_bar = profile_t_bar;
         f.run.snapshot_times_t_bar = snap_t_bar;
         let sides = f.column.sides;
-        Ok(Case {
+        let case = Case {
             diameter: d,
             thickness: b,
             density: rho_s,
@@ -698,7 +698,38 @@ impl CaseFile {
             snapshot_times,
             model: f.model.kind,
             file: f,
-        })
+        };
+        // The run must span at least one time step, and a countable number of them: products
+        // of individually valid values (a huge density, a tiny stiffness) can still give a Δt
+        // longer than the whole run or beyond any step count.
+        if case.model == ModelKind::Dem {
+            let m = case.disc_mass();
+            if !(m.is_finite() && m > 0.0) {
+                return Err(bad(
+                    "particles.density",
+                    case.density,
+                    &format!(
+                        "with particles.diameter = {:e} m and particles.thickness = {:e} m gives \
+                         a disc mass of {m:e} kg; use values whose product is a finite mass",
+                        case.diameter, case.thickness
+                    ),
+                ));
+            }
+            let dt = crate::setup::time_step(&case)?;
+            let steps = case.end_time / dt;
+            if !(dt.is_finite() && dt > 0.0 && (0.5..=1e15).contains(&steps)) {
+                return Err(bad(
+                    "run.end_t_bar",
+                    case.end_time / t_unit,
+                    &format!(
+                        "gives {steps:.3e} time steps of Δt = {dt:.3e} s (Δt = run.dt_fraction × \
+                         t_c from the particle stiffness, density, diameter and thickness): a \
+                         run needs between 1 and 1e15 steps; check those values and the run's end"
+                    ),
+                ));
+            }
+        }
+        Ok(case)
     }
 }
 
