@@ -56,13 +56,19 @@ fn resume_from_a_saved_state_gives_identical_bits() {
     }
 }
 
-#[test]
-fn damaged_states_are_refused() {
+/// The walled world after `steps` steps.
+fn walled_after(steps: usize) -> World {
     let mut a = world(Lateral::Walls { width: 20.0 * D }, TargetKind::Fixed);
     let mut p = Pipeline::new();
-    for _ in 0..200 {
+    for _ in 0..steps {
         p.step(&mut a).unwrap();
     }
+    a
+}
+
+#[test]
+fn damaged_states_are_refused() {
+    let a = walled_after(200);
     let saved = state_bits(&a);
     for cut in [0, 7, 100, saved.len() / 2, saved.len() - 1] {
         let mut b = world(Lateral::Walls { width: 20.0 * D }, TargetKind::Fixed);
@@ -81,11 +87,7 @@ fn damaged_states_are_refused() {
 
 #[test]
 fn states_with_impossible_values_are_refused() {
-    let mut a = world(Lateral::Walls { width: 20.0 * D }, TargetKind::Fixed);
-    let mut p = Pipeline::new();
-    for _ in 0..200 {
-        p.step(&mut a).unwrap();
-    }
+    let a = walled_after(200);
     let refused = |edit: &dyn Fn(&mut World), expect: &str| {
         let mut bad = a.clone();
         edit(&mut bad);
