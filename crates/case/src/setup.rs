@@ -108,9 +108,12 @@ pub fn build_world(case: &Case, positions: &[[f64; 2]]) -> Result<World, CaseErr
         target_kind,
         dt: time_step(case)?,
         skin: f.run.skin * case.diameter,
+        skin_mobile: f.run.skin_mobile * case.diameter,
         positions: positions.iter().map(|&[x, y]| Vec2::new(x, y)).collect(),
         velocities: vec![Vec2::new(0.0, -case.v0); positions.len()],
         max_overlap_fraction: max_overlap_fraction(case),
     };
-    Ok(World::new(spec)?)
+    let mut w = World::new(spec)?;
+    w.neighbors.mobile_speed = f.run.mobile_speed;
+    Ok(w)
 }

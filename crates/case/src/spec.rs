@@ -198,8 +198,15 @@ pub struct RunFile {
     pub steady_window_t_bar: [f64; 2],
     /// Times t̄ of the strip velocity profiles (empty: 10 evenly spaced).
     pub profile_times_t_bar: Vec<f64>,
-    /// Neighbour skin in D.
+    /// Neighbour skin in D (pairs of quiet discs: the compacted sand).
     pub skin: f64,
+    /// Neighbour skin in D of pairs with a mobile disc (the free stream and the shock), from
+    /// `skin` to 1 + 2·`skin`; equal to `skin`: one skin for every pair.
+    pub skin_mobile: f64,
+    /// A disc is mobile at a rebuild when its speed relative to the mean velocity of the
+    /// disturbed sand exceeds this fraction of the free stream's relative speed (tuning only: any
+    /// value gives the same contacts).
+    pub mobile_speed: f64,
     /// Write `checkpoint.bin` every this much t̄ (default: every 5 minutes of wall time).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub checkpoint_every_t_bar: Option<f64>,
@@ -218,6 +225,8 @@ impl Default for RunFile {
             steady_window_t_bar: [2000.0, 4000.0],
             profile_times_t_bar: vec![],
             skin: 0.5,
+            skin_mobile: 1.5,
+            mobile_speed: 0.1,
             checkpoint_every_t_bar: None,
             snapshot_times_t_bar: vec![],
         }
@@ -591,6 +600,20 @@ impl CaseFile {
         }
         if !(r.skin.is_finite() && r.skin > 0.0 && r.skin <= 2.0) {
             return Err(bad("run.skin", r.skin, "must be in (0, 2] diameters"));
+        }
+        if !(r.skin_mobile >= r.skin && r.skin_mobile <= 1.0 + 2.0 * r.skin) {
+            return Err(bad(
+                "run.skin_mobile",
+                r.skin_mobile,
+                "must be from run.skin to 1 + 2 × run.skin diameters",
+            ));
+        }
+        if !(r.mobile_speed.is_finite() && r.mobile_speed >= 0.0) {
+            return Err(bad(
+                "run.mobile_speed",
+                r.mobile_speed,
+                "must be zero or a positive fraction of the free stream's speed",
+            ));
         }
         if let Some(ce) = r.checkpoint_every_t_bar {
             if !(ce.is_finite() && ce > 0.0) {

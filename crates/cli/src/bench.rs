@@ -128,19 +128,21 @@ pub fn bench(
         Run::with_pipeline(c, &pos, dem::Pipeline::with_clock(clock)).map_err(InputError::Case)?;
     let t1 = Instant::now();
     let unit = run.case.diameter / run.case.v0;
-    let mut next_report = 60.0;
+    let report_every = 60.0;
+    let mut next_report = report_every;
     while !run.advance(1000)? {
         // A line on stderr every minute for long cases (stdout stays the table).
         let el = t1.elapsed().as_secs_f64();
         if el >= next_report {
             eprintln!(
-                "  {:.0} s: step {}, t̄ = {:.0}, {} discs not frozen",
+                "  {:.0} s: step {}, t̄ = {:.0}, {} discs not frozen, {} mobile",
                 el,
                 run.world.step,
                 run.world.time / unit,
-                run.world.len() - run.world.neighbors.frozen
+                run.world.len() - run.world.neighbors.frozen,
+                run.world.neighbors.mobile
             );
-            next_report += 60.0;
+            next_report += report_every;
         }
     }
     let secs = t1.elapsed().as_secs_f64();
@@ -174,10 +176,18 @@ pub fn bench(
         run.world.pair_contacts
     );
     let k = run.counters();
+    let causes: Vec<String> = dem::Stale::NAMES
+        .iter()
+        .zip(k.stale)
+        .filter(|(_, c)| *c > 0)
+        .map(|(name, c)| format!("{name} {c}"))
+        .collect();
+    println!("stale by     {}", causes.join(", "));
     let per = |x: u64| x as f64 / k.steps.max(1) as f64;
     println!(
-        "per step     {:.0} discs integrated, {:.0} list entries, {:.0} touching pairs (means)",
+        "per step     {:.0} discs integrated ({:.0} mobile), {:.0} list entries, {:.0} touching pairs (means)",
         per(k.disc_steps),
+        per(k.mobile_steps),
         per(k.entry_steps),
         per(k.contact_steps)
     );

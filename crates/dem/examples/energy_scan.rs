@@ -47,6 +47,7 @@ fn main() {
             target_kind: TargetKind::Fixed,
             dt: pair.collision_time() * frac,
             skin: 0.4 * d,
+            skin_mobile: 1.2 * d,
             positions: pos.clone(),
             velocities: vel.clone(),
             max_overlap_fraction: 0.2,

@@ -33,6 +33,7 @@ fn main() {
                 target_kind: TargetKind::Fixed,
                 dt: pair.collision_time() * frac,
                 skin: 0.4 * d,
+                skin_mobile: 1.2 * d,
                 positions: vec![Vec2::new(0.0, 10.0 * d), Vec2::new(d + 1e-9, 10.0 * d)],
                 velocities: vec![Vec2::new(5.0, 0.0), Vec2::new(-5.0, 0.0)],
                 max_overlap_fraction: 0.2,

@@ -60,6 +60,7 @@ pub fn encode_state(w: &World, out: &mut Writer) {
     out.f64s(&flat);
     out.bools(&p.untouched);
     out.bools(&p.frozen);
+    out.bools(&p.mobile);
     let nb = &w.neighbors;
     out.f64(nb.skin);
     out.u64(nb.builds);
@@ -128,11 +129,13 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     let flat = r.f64s("wall history")?;
     let untouched = r.bools("untouched")?;
     let frozen = r.bools("frozen")?;
+    let mobile = r.bools("mobile")?;
     if id.len() != n
         || arrays.iter().any(|a| a.len() != n)
         || flat.len() != N_WALLS * n
         || untouched.len() != n
         || frozen.len() != n
+        || mobile.len() != n
     {
         return Err(bad("per-disc arrays of the wrong length"));
     }
@@ -288,7 +291,10 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
         .collect();
     p.untouched = untouched;
     p.frozen = frozen;
+    let nb_mobile = mobile.iter().filter(|&&m| m).count();
+    p.mobile = mobile;
     let nb = &mut w.neighbors;
+    nb.mobile = nb_mobile;
     nb.builds = builds;
     nb.frozen = nfrozen;
     nb.grid = grid;

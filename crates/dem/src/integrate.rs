@@ -11,21 +11,26 @@ pub struct DriftStat {
     /// Bounding box of the non-frozen discs' displacements since the last rebuild
     /// [dx_min, dx_max, dy_min, dy_max] [m] (empty: +∞, −∞, +∞, −∞).
     pub disp_box: [f64; 4],
+    /// The same box over the quiet discs only (neither frozen nor mobile) [m].
+    pub quiet_box: [f64; 4],
     /// Index of the first disc with a non-finite position or velocity, if any.
     pub non_finite: Option<usize>,
     /// A non-frozen disc has strayed from free flight far enough to reach a frozen one.
     pub frontier: bool,
 }
 
+const EMPTY_BOX: [f64; 4] = [
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+];
+
 impl Default for DriftStat {
     fn default() -> Self {
         DriftStat {
-            disp_box: [
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-            ],
+            disp_box: EMPTY_BOX,
+            quiet_box: EMPTY_BOX,
             non_finite: None,
             frontier: false,
         }
@@ -38,15 +43,45 @@ impl DriftStat {
         self.disp_box[0] <= self.disp_box[1]
     }
 
+    /// True when some quiet disc was seen.
+    pub fn any_quiet(&self) -> bool {
+        self.quiet_box[0] <= self.quiet_box[1]
+    }
+
     /// Largest |d_i − d_j| over all pairs of non-frozen discs is at most this [m]: the diagonal
     /// of the displacement box (a Galilean shift of the whole set costs nothing).
     pub fn spread(&self) -> f64 {
-        if !self.any() {
-            return 0.0;
-        }
-        let [a, b, c, d] = self.disp_box;
-        ((b - a) * (b - a) + (d - c) * (d - c)).sqrt()
+        diagonal(&self.disp_box)
     }
+
+    /// The same bound over pairs of quiet discs [m].
+    pub fn spread_quiet(&self) -> f64 {
+        diagonal(&self.quiet_box)
+    }
+}
+
+fn diagonal(b: &[f64; 4]) -> f64 {
+    if b[0] > b[1] {
+        return 0.0;
+    }
+    let [a, b, c, d] = *b;
+    ((b - a) * (b - a) + (d - c) * (d - c)).sqrt()
+}
+
+fn grow(b: &mut [f64; 4], dx: f64, dy: f64) {
+    b[0] = b[0].min(dx);
+    b[1] = b[1].max(dx);
+    b[2] = b[2].min(dy);
+    b[3] = b[3].max(dy);
+}
+
+fn union(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0].min(b[0]),
+        a[1].max(b[1]),
+        a[2].min(b[2]),
+        a[3].max(b[3]),
+    ]
 }
 
 /// The free-flight frontier: discs above `y_star` [m] are frozen and have moved by exactly
@@ -91,6 +126,7 @@ pub fn kick_drift(
         x_ref,
         y_ref,
         frozen,
+        mobile,
         ..
     } = p;
     x[..n]
@@ -109,6 +145,7 @@ pub fn kick_drift(
             );
             let (xr, yr) = (&x_ref[lo..lo + x.len()], &y_ref[lo..lo + x.len()]);
             let fz = &frozen[lo..lo + x.len()];
+            let mb = &mobile[lo..lo + x.len()];
             let mut st = DriftStat::default();
             for k in 0..x.len() {
                 vx[k] += half_dt_m * fx[k];
@@ -132,11 +169,10 @@ pub fn kick_drift(
                 if e2 > fr.tol2 && (clearance <= 0.0 || e2 >= clearance * clearance) {
                     st.frontier = true;
                 }
-                let bx = &mut st.disp_box;
-                bx[0] = bx[0].min(dx);
-                bx[1] = bx[1].max(dx);
-                bx[2] = bx[2].min(dy);
-                bx[3] = bx[3].max(dy);
+                grow(&mut st.disp_box, dx, dy);
+                if !mb[k] {
+                    grow(&mut st.quiet_box, dx, dy);
+                }
                 // NaN fails every comparison; ±inf fails `is_finite`.
                 if !d2.is_finite() && st.non_finite.is_none() {
                     st.non_finite = Some(lo + k);
@@ -145,12 +181,8 @@ pub fn kick_drift(
             st
         })
         .reduce(DriftStat::default, |a, b| DriftStat {
-            disp_box: [
-                a.disp_box[0].min(b.disp_box[0]),
-                a.disp_box[1].max(b.disp_box[1]),
-                a.disp_box[2].min(b.disp_box[2]),
-                a.disp_box[3].max(b.disp_box[3]),
-            ],
+            disp_box: union(a.disp_box, b.disp_box),
+            quiet_box: union(a.quiet_box, b.quiet_box),
             frontier: a.frontier || b.frontier,
             non_finite: match (a.non_finite, b.non_finite) {
                 (Some(i), Some(j)) => Some(i.min(j)),

@@ -25,5 +25,5 @@ pub use contact::{ContactModel, ContactSpec};
 pub use error::DemError;
 pub use math::{Vec2, DIM};
 pub use particles::{Disc, Particles};
-pub use step::{on_pool, Counters, Pipeline, StageTimers};
+pub use step::{on_pool, Counters, Pipeline, StageTimers, Stale};
 pub use world::{Impulses, Surface, World, WorldSpec};

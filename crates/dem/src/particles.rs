@@ -72,6 +72,9 @@ pub struct Particles {
     /// True when the disc is in free flight far enough from every disturbance that it cannot be
     /// reached before the next rebuild: it has no neighbour entries and is only drifted.
     pub frozen: Vec<bool>,
+    /// True when the disc was mobile at the last rebuild (moving relative to the target, see
+    /// [`crate::neighbor::NeighborList::rebuild`]): its pairs are listed with the longer skin.
+    pub mobile: Vec<bool>,
     /// x1 positions at the last neighbour rebuild [m].
     pub x_ref: Vec<f64>,
     /// x2 positions at the last neighbour rebuild [m].
@@ -98,6 +101,7 @@ impl Particles {
             wall_xi: vec![[0.0; N_WALLS]; n],
             untouched: vel.iter().map(|v| *v == vel[0]).collect(),
             frozen: vec![false; n],
+            mobile: vec![false; n],
             x_ref: pos.iter().map(|p| p.x).collect(),
             y_ref: pos.iter().map(|p| p.y).collect(),
             n_local: n,
@@ -150,6 +154,7 @@ impl Particles {
         apply(&mut self.id, perm, &mut s.u);
         apply(&mut self.untouched, perm, &mut s.b);
         apply(&mut self.frozen, perm, &mut s.b);
+        apply(&mut self.mobile, perm, &mut s.b);
     }
 
     /// Index of the disc with stable id `id`, if present (linear search; for tests and tools).

@@ -55,6 +55,44 @@ pub struct Counters {
     pub entry_steps: u64,
     /// Sum over steps of the touching disc pairs.
     pub contact_steps: u64,
+    /// Sum over steps of the discs mobile at the last rebuild.
+    pub mobile_steps: u64,
+    /// Rebuilds by what made the list stale, indexed by [`Stale`] (the first cause found).
+    pub stale: [u64; Stale::COUNT],
+}
+
+/// Why a rebuild was needed (the first test of [`list_stale`] that failed).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stale {
+    /// The world asks for a rebuild every step.
+    Always = 0,
+    /// A non-frozen disc strayed towards the frozen free flight.
+    Frontier = 1,
+    /// Two quiet discs may have closed the skin.
+    Spread = 2,
+    /// Periodic sides: the column drifted half a skin (discs are wrapped at rebuilds).
+    Wrap = 3,
+    /// A disc not listed near the target or a side wall may have reached it.
+    Plane = 4,
+    /// The frozen free flight may have reached the target or a side wall.
+    Frozen = 5,
+    /// A mobile disc and another non-frozen one may have closed the mobile skin.
+    SpreadMobile = 6,
+}
+
+impl Stale {
+    /// Number of causes.
+    pub const COUNT: usize = 7;
+    /// Short names, in index order.
+    pub const NAMES: [&'static str; Self::COUNT] = [
+        "always",
+        "frontier",
+        "spread",
+        "wrap",
+        "plane",
+        "frozen",
+        "spread-mobile",
+    ];
 }
 
 impl Pipeline {
@@ -124,7 +162,13 @@ impl Pipeline {
 
         let t1 = self.tick();
         // 2. Rebuild the neighbour list once it (or a wall candidate list) may have gone stale.
-        if w.always_rebuild || list_stale(w, &drift) {
+        let stale = if w.always_rebuild {
+            Some(Stale::Always)
+        } else {
+            list_stale(w, &drift)
+        };
+        if let Some(cause) = stale {
+            self.counters.stale[cause as usize] += 1;
             self.rebuild(w)?;
         }
         let t2 = self.tick();
@@ -149,6 +193,7 @@ impl Pipeline {
         self.counters.disc_steps += active as u64;
         self.counters.entry_steps += w.neighbors.entries() as u64;
         self.counters.contact_steps += w.pair_contacts;
+        self.counters.mobile_steps += w.neighbors.mobile as u64;
         Ok(())
     }
 
@@ -165,8 +210,9 @@ impl Pipeline {
         // the frontier has reached.
         let sorts = w.neighbors.sorts_next();
         let limit = w.rebuild_limit(w.frozen_above);
+        let motion = (reference_velocity(w), w.free_velocity);
         w.neighbors
-            .rebuild(&mut w.particles, period, w.frozen_above, limit)?;
+            .rebuild(&mut w.particles, period, w.frozen_above, limit, motion)?;
         w.settle_tail(limit, sorts);
         check_escape(w)?;
         w.walls.rebuild(
@@ -174,7 +220,7 @@ impl Pipeline {
             w.tail,
             &w.target,
             w.disc.radius(),
-            w.neighbors.skin,
+            (w.neighbors.skin, w.neighbors.mobile_skin(period)),
         );
         w.target.y_ref = w.target.y;
         self.counters.rebuilds += 1;
@@ -242,52 +288,83 @@ impl Pipeline {
 }
 
 /// Whether some pair of discs, or a disc and a plane, may have closed the skin since the last
-/// rebuild, so that a contact could be missing from the lists.
+/// rebuild, so that a contact could be missing from the lists; the first reason found.
 ///
 /// - Non-frozen pairs: |d_i − d_j| is at most the diagonal of the box holding every displacement
-///   (a common drift of all discs costs nothing).
+///   (a common drift of all discs costs nothing). Pairs of quiet discs were listed within D + s,
+///   so the quiet discs' own box is held to s; pairs with a mobile disc were listed within
+///   D + s_m, so the box of all non-frozen discs is held to s_m.
 /// - Non-frozen against frozen: the frontier test in the drift.
-/// - Discs not listed near the target had a gap of at least the skin, which closes by
-///   Δx_t − Δy_i; near a side wall likewise by |Δx_i|.
+/// - Discs not listed near the target had a gap of at least their skin (s quiet, s_m mobile),
+///   which closes by Δx_t − Δy_i; near a side wall likewise by |Δx_i|.
 /// - Frozen discs lie more than y* − (x_t + R) above the target and all move by u.
-fn list_stale(w: &World, d: &integrate::DriftStat) -> bool {
+fn list_stale(w: &World, d: &integrate::DriftStat) -> Option<Stale> {
     use crate::boundary::Lateral;
     let skin = w.neighbors.skin;
+    let period = w.walls.lateral.period();
+    let skin_m = w.neighbors.mobile_skin(period);
     let walls = matches!(w.walls.lateral, Lateral::Walls { .. });
     let dyt = w.target.y - w.target.y_ref;
-    if d.frontier || d.spread() >= skin {
-        return true;
+    if d.frontier {
+        return Some(Stale::Frontier);
     }
-    // Periodic sides: rebuild on the lab-frame displacement too, so discs that crossed x1 = W are
-    // wrapped back into [0, W) regularly even when the whole column drifts together.
+    if d.spread_quiet() >= skin {
+        return Some(Stale::Spread);
+    }
+    if d.spread() >= skin_m {
+        return Some(Stale::SpreadMobile);
+    }
+    // Periodic sides: rebuild on the lab-frame lateral displacement too, so discs that crossed
+    // x1 = W are wrapped back into [0, W) regularly even when the whole column drifts sideways
+    // together (x2 is not wrapped, so a drift along x2 needs no rebuild).
     if let Lateral::Periodic { .. } = w.walls.lateral {
         let b = d.disp_box;
-        let (mx, my) = (b[0].abs().max(b[1].abs()), b[2].abs().max(b[3].abs()));
-        if d.any() && (mx * mx + my * my).sqrt() > 0.5 * skin {
-            return true;
+        if d.any() && b[0].abs().max(b[1].abs()) > 0.5 * skin_m {
+            return Some(Stale::Wrap);
         }
-        if w.neighbors.frozen > 0 && w.free_shift.norm() > 0.5 * skin {
-            return true;
+        if w.neighbors.frozen > 0 && w.free_shift.x.abs() > 0.5 * skin_m {
+            return Some(Stale::Wrap);
         }
     }
-    if d.any()
-        && (dyt - d.disp_box[2] >= skin || (walls && d.disp_box[1].max(-d.disp_box[0]) >= skin))
-    {
-        return true;
+    let plane = |b: &[f64; 4], s: f64| dyt - b[2] >= s || (walls && b[1].max(-b[0]) >= s);
+    if (d.any_quiet() && plane(&d.quiet_box, skin)) || (d.any() && plane(&d.disp_box, skin_m)) {
+        return Some(Stale::Plane);
     }
     if w.neighbors.frozen > 0 {
         let u = w.free_shift;
         let clearance = w.frozen_above - w.target.y_ref - w.disc.radius() - 1e-9 * w.disc.diameter;
         if dyt - u.y >= clearance || (walls && u.x.abs() >= skin) {
-            return true;
+            return Some(Stale::Frozen);
         }
     }
-    false
+    None
+}
+
+/// Velocity the mobile discs are told apart from at a rebuild [m/s]: the mean velocity of the
+/// discs that have touched something (the compacted sand, at rest on a fixed target, moving with a
+/// free one, rebounding as a whole at the end), or the target's while none has.
+fn reference_velocity(w: &World) -> crate::math::Vec2 {
+    let p = &w.particles;
+    let (mut sx, mut sy, mut k) = (0.0, 0.0, 0usize);
+    // The tail is untouched. A plain sum in index order: deterministic.
+    for i in 0..w.tail.min(p.n_local) {
+        if !p.untouched[i] {
+            sx += p.vx[i];
+            sy += p.vy[i];
+            k += 1;
+        }
+    }
+    if k == 0 {
+        crate::math::Vec2::new(0.0, w.target.v)
+    } else {
+        crate::math::Vec2::new(sx / k as f64, sy / k as f64)
+    }
 }
 
 /// Height above which untouched discs can be frozen: the highest disturbed disc (or the target's
-/// contact plane), plus D and two skins, so that nothing disturbed can reach a frozen disc before
-/// the frontier test in the drift triggers a rebuild.
+/// contact plane), plus D and two mobile skins, so that the frontier test in the drift (a disc at
+/// rest at the top may fall behind the free flight by that much) triggers no earlier than the
+/// mobile discs' spread test.
 fn frontier_height(w: &World) -> f64 {
     let p = &w.particles;
     let mut top = w.target.y + w.disc.radius();
@@ -297,7 +374,7 @@ fn frontier_height(w: &World) -> f64 {
             top = p.y[i];
         }
     }
-    top + w.disc.diameter + 2.0 * w.neighbors.skin
+    top + w.disc.diameter + 2.0 * w.neighbors.mobile_skin(w.walls.lateral.period())
 }
 
 /// A disc that has gone through a plane it should be held back by.

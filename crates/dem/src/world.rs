@@ -39,8 +39,11 @@ pub struct WorldSpec {
     pub target_kind: TargetKind,
     /// Time step Δt [s].
     pub dt: f64,
-    /// Neighbour skin [m].
+    /// Neighbour skin of pairs of quiet discs [m].
     pub skin: f64,
+    /// Neighbour skin of pairs with a mobile disc [m] (from `skin` to D + 2·skin; see
+    /// [`crate::neighbor`]).
+    pub skin_mobile: f64,
     /// Initial positions [m].
     pub positions: Vec<Vec2>,
     /// Initial velocities [m/s].
@@ -183,7 +186,7 @@ impl World {
             }
         }
         let mut particles = Particles::new(&spec.positions, &spec.velocities);
-        let neighbors = NeighborList::new(d.diameter, spec.skin)?;
+        let neighbors = NeighborList::new(d.diameter, spec.skin, spec.skin_mobile)?;
         let walls = Walls::new(target_model, side_model, spec.lateral);
         let mut w = World {
             disc: d,

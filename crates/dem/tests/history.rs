@@ -15,6 +15,7 @@ fn run(skin_d: f64, period: bool) -> (World, u64) {
     };
     let mut s = spec(pos, vel, 0.8, 0.7, lateral);
     s.skin = skin_d * D;
+    s.skin_mobile = 3.0 * skin_d * D;
     let mut w = World::new(s).unwrap();
     let mut pipe = Pipeline::new();
     let mut contacts = 0;

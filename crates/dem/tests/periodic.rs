@@ -30,6 +30,8 @@ fn pair(xc: f64, u: f64) -> World {
     ];
     let mut s = spec(pos, vel, 0.8, 0.7, Lateral::Periodic { width: W });
     s.dt /= 10.0;
+    // One skin: the lateral drift then rebuilds often enough to catch the straddling contact.
+    s.skin_mobile = s.skin;
     World::new(s).unwrap()
 }
 

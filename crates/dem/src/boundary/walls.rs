@@ -49,21 +49,30 @@ impl Walls {
         }
     }
 
-    /// Rebuild the candidate lists: discs whose gap to a plane is below `skin` [m].
+    /// Rebuild the candidate lists: discs whose gap to a plane is below their skin [m]
+    /// (`skins.1` for mobile discs, `skins.0` for the others).
     /// Only discs `0..n` are considered (the deferred tail is clear of every plane).
-    pub fn rebuild(&mut self, p: &Particles, n: usize, target: &Target, radius: f64, skin: f64) {
+    pub fn rebuild(
+        &mut self,
+        p: &Particles,
+        n: usize,
+        target: &Target,
+        radius: f64,
+        skins: (f64, f64),
+    ) {
         self.near_target.clear();
         self.near_left.clear();
         self.near_right.clear();
-        let reach = radius + skin;
+        let reaches = [radius + skins.0, radius + skins.1];
         let n = n.min(p.n_local);
         for i in 0..n {
-            if p.y[i] - target.y < reach {
+            if p.y[i] - target.y < reaches[p.mobile[i] as usize] {
                 self.near_target.push(i as u32);
             }
         }
         if let Lateral::Walls { width } = self.lateral {
             for i in 0..n {
+                let reach = reaches[p.mobile[i] as usize];
                 if p.x[i] < reach {
                     self.near_left.push(i as u32);
                 }

@@ -38,6 +38,7 @@ pub fn spec(pos: Vec<Vec2>, vel: Vec<Vec2>, e: f64, mu: f64, lateral: Lateral) -
         target_kind: TargetKind::Fixed,
         dt: pair.collision_time() / 10.0,
         skin: 0.4 * D,
+        skin_mobile: 1.2 * D,
         positions: pos,
         velocities: vel,
         max_overlap_fraction: 0.2,

@@ -1,4 +1,4 @@
-//! Cell grid and Verlet neighbour list with a skin.
+//! Cell grid and Verlet neighbour list with two skins.
 //!
 //! At each rebuild the discs are binned on a uniform grid of cells no smaller than the list
 //! cutoff D + skin, re-sorted by cell (so neighbours sit close in memory), and a *full* list is
@@ -8,13 +8,19 @@
 //! lets every disc sum its own forces in a fixed order with no write conflicts: the force pass is
 //! parallel over fixed chunks of discs and deterministic for any number of threads.
 //!
-//! The list is valid while no disc has moved more than skin/2 since the rebuild (and the target
-//! no more than skin/2), so no pair closer than D can be missing.
+//! Pairs of *quiet* discs (the compacted sand) are listed within D + s, pairs with a *mobile*
+//! disc (the free stream and the shock, which close gaps at up to v0) within D + s_m, s_m > s
+//! (`build.rs`). The list is valid while the displacements since the rebuild spread by less than
+//! s among the quiet discs and by less than s_m among all of them (and likewise against the
+//! planes; `step.rs`), so no pair closer than D can be missing. The quiet discs far outnumber the
+//! mobile ones, so the lists stay nearly as short as with one skin s while the rebuilds come
+//! as rarely as with s_m.
 
-use crate::contact::history;
+mod build;
+
 use crate::error::DemError;
+use crate::math::Vec2;
 use crate::particles::{Particles, PermuteScratch};
-use rayon::prelude::*;
 
 /// Discs per chunk of the parallel loops. Fixed (never derived from the thread count), so the
 /// work decomposition and every reduction order are the same on any number of threads.
@@ -24,6 +30,11 @@ pub const CHUNK: usize = 1024;
 /// it; the rebuilds between only bin (discs move less than a skin per rebuild, so the store stays
 /// nearly cell-ordered, and re-sorting every time cost more than it saved: see the commit log).
 pub const SORT_EVERY: u64 = 16;
+
+/// Default [`NeighborList::mobile_speed`]: a disc is mobile at a rebuild when it moves relative
+/// to the disturbed sand faster than this fraction of the free stream's relative speed. Tuned on
+/// case B1 (0.05 / 0.1 / 0.2: 1165 / 1354 / 1774 rebuilds, 130k / 107k / 104k list entries).
+pub const MOBILE_SPEED: f64 = 0.1;
 
 /// The neighbour entries of one chunk of consecutive discs (CSR layout).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -69,8 +80,19 @@ impl Grid {
 /// Verlet list, binning grid and the scratch buffers of rebuilding.
 #[derive(Clone, Debug, Default)]
 pub struct NeighborList {
-    /// Skin added to the contact distance D [m].
+    /// Skin added to the contact distance D [m] for pairs of quiet discs.
     pub skin: f64,
+    /// Skin for pairs with a mobile disc [m] (`skin ≤ skin_mobile ≤ D + 2·skin`; equal to `skin`:
+    /// one class, the plain Verlet list). See [`NeighborList::mobile_skin`].
+    pub skin_mobile: f64,
+    /// A disc is mobile at a rebuild when its speed relative to the reference velocity given to
+    /// [`NeighborList::rebuild`] exceeds this fraction of the free stream's relative speed
+    /// (default [`MOBILE_SPEED`]). Any value gives correct lists: the
+    /// staleness tests measure actual displacements; this only decides which discs get the
+    /// longer reach.
+    pub mobile_speed: f64,
+    /// Mobile discs at the last rebuild.
+    pub mobile: usize,
     /// Disc diameter D [m].
     pub diameter: f64,
     /// Per-chunk entries, current.
@@ -89,14 +111,17 @@ pub struct NeighborList {
     /// Positions and frozen flags in cell order (`xs[k]` is disc `perm[k]`'s x).
     xs: Vec<f64>,
     ys: Vec<f64>,
-    fs: Vec<bool>,
+    /// Classes in cell order (`build::QUIET`, `MOBILE`, `FROZEN`).
+    cls: Vec<u8>,
+    mobile_grid: build::MobileGrid,
     old_ids: Vec<u32>,
     permute: PermuteScratch,
 }
 
 impl NeighborList {
-    /// An empty list for discs of diameter `diameter` [m] with skin `skin` [m].
-    pub fn new(diameter: f64, skin: f64) -> Result<Self, DemError> {
+    /// An empty list for discs of diameter `diameter` [m] with skin `skin` [m] for quiet pairs
+    /// and `skin_mobile` [m] for pairs with a mobile disc.
+    pub fn new(diameter: f64, skin: f64, skin_mobile: f64) -> Result<Self, DemError> {
         if !(skin.is_finite() && skin > 0.0 && skin <= 2.0 * diameter) {
             return Err(DemError::BadParameter {
                 name: "neighbor skin",
@@ -104,11 +129,33 @@ impl NeighborList {
                 allowed: "(0, 2] diameters",
             });
         }
+        if !(skin_mobile >= skin && skin_mobile <= diameter + 2.0 * skin) {
+            return Err(DemError::BadParameter {
+                name: "mobile neighbor skin",
+                value: skin_mobile / diameter,
+                allowed: "from the skin to one diameter plus twice the skin",
+            });
+        }
         Ok(NeighborList {
             skin,
+            skin_mobile,
+            mobile_speed: MOBILE_SPEED,
             diameter,
             ..Default::default()
         })
+    }
+
+    /// The skin of pairs with a mobile disc for lateral period `period` [m]: `skin_mobile`, or
+    /// `skin` (no disc is mobile) when the column is too narrow for the longer reach to find
+    /// each pair under one image only.
+    pub fn mobile_skin(&self, period: Option<f64>) -> f64 {
+        let longer = self.skin_mobile > self.skin
+            && period.is_none_or(|w| w > 2.0 * (self.diameter + self.skin_mobile));
+        if longer {
+            self.skin_mobile
+        } else {
+            self.skin
+        }
     }
 
     /// List cutoff D + skin [m].
@@ -120,7 +167,10 @@ impl NeighborList {
     /// the list, carrying each pair's tangential history across by stable id. `period` is the
     /// lateral period for periodic sides (positions are wrapped into [0, period) first).
     /// Untouched discs above `frozen_above` [m] are frozen: they get no entries and appear in no
-    /// one's entries. Only discs `0..limit` are looked at, binned and (at a re-sort, see
+    /// one's entries. The other discs are mobile when their velocity differs from `reference`
+    /// [m/s] (the target's) by more than [`NeighborList::mobile_speed`] times
+    /// |`free` − `reference`| (`free`: the free stream's velocity), else quiet (see `build.rs`).
+    /// Only discs `0..limit` are looked at, binned and (at a re-sort, see
     /// [`NeighborList::sorts_next`]) permuted; the rest (the tail, see `tail.rs`) must be frozen
     /// already and stays so, in place.
     pub fn rebuild(
@@ -129,6 +179,7 @@ impl NeighborList {
         period: Option<f64>,
         frozen_above: f64,
         limit: usize,
+        (reference, free): (Vec2, Vec2),
     ) -> Result<(), DemError> {
         let n_all = p.n_local;
         let n = limit.min(n_all);
@@ -149,14 +200,23 @@ impl NeighborList {
             p.permute(&self.perm, &mut self.permute);
         }
         let mut frozen = n_all - n;
+        let skin_m = self.mobile_skin(period);
+        let thr = self.mobile_speed * (free - reference).norm();
+        let thr2 = if skin_m > self.skin {
+            thr * thr
+        } else {
+            f64::INFINITY
+        };
         for i in 0..n {
             let f = p.untouched[i] && p.y[i] > frozen_above;
+            let (dvx, dvy) = (p.vx[i] - reference.x, p.vy[i] - reference.y);
             p.frozen[i] = f;
+            p.mobile[i] = !f && dvx * dvx + dvy * dvy > thr2;
             frozen += f as usize;
         }
         self.frozen = frozen;
         self.gather_cells(p, n, sorted);
-        self.build_lists(p, n, sorted);
+        self.build_lists(p, n, sorted, skin_m);
         p.x_ref[..n].copy_from_slice(&p.x[..n]);
         p.y_ref[..n].copy_from_slice(&p.y[..n]);
         self.builds += 1;
@@ -242,10 +302,10 @@ impl NeighborList {
             let (cx, cy) = g.cell_xy(p.x[i], p.y[i]);
             (cy * g.nx + cx) as u32
         }));
-        // Only the rows up to one above the highest binned disc can be read by the list build
+        // Only the rows up to two above the highest binned disc can be read by the list build
         // (the grid also spans the tail, which is not binned).
         let top_row = self.cell_of.iter().max().map_or(0, |&c| c as usize / g.nx);
-        let ncell = ((top_row + 2) * g.nx).min(g.nx * g.ny);
+        let ncell = ((top_row + 3) * g.nx).min(g.nx * g.ny);
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
         for &c in &self.cell_of {
@@ -268,137 +328,6 @@ impl NeighborList {
         self.cell_start[0] = 0;
     }
 
-    /// Copy positions and frozen flags into cell order for the candidate scans. After a re-sort
-    /// the store itself is in cell order; `perm` (kept for the history carry) then maps new
-    /// indices to old ones, and the cell run of slot k is disc k.
-    fn gather_cells(&mut self, p: &Particles, n: usize, sorted: bool) {
-        self.xs.clear();
-        self.ys.clear();
-        self.fs.clear();
-        if sorted {
-            self.xs.extend_from_slice(&p.x[..n]);
-            self.ys.extend_from_slice(&p.y[..n]);
-            self.fs.extend_from_slice(&p.frozen[..n]);
-        } else {
-            self.xs.extend(self.perm.iter().map(|&i| p.x[i as usize]));
-            self.ys.extend(self.perm.iter().map(|&i| p.y[i as usize]));
-            self.fs
-                .extend(self.perm.iter().map(|&i| p.frozen[i as usize]));
-        }
-    }
-
-    /// Lists for discs `0..n`; discs from `n` to `n_local` get empty ones.
-    fn build_lists(&mut self, p: &Particles, n: usize, sorted: bool) {
-        let n_all = p.n_local;
-        let nchunks = n_all.div_ceil(CHUNK);
-        std::mem::swap(&mut self.chunks, &mut self.spare);
-        self.chunks.resize_with(nchunks, ListChunk::default);
-        let g = self.grid;
-        let cut2 = self.cutoff() * self.cutoff();
-        let cell_start = &self.cell_start;
-        // Without a re-sort the indices did not change: old index = new index.
-        let carry = history::Carry {
-            old: &self.spare,
-            old_ids: if sorted { &self.old_ids } else { &p.id },
-            perm: if sorted { Some(&self.perm) } else { None },
-        };
-        let (x, y, id, frozen) = (&p.x, &p.y, &p.id, &p.frozen);
-        let (xs, ys, fs) = (&self.xs, &self.ys, &self.fs);
-        let members = &self.perm;
-        let cell_of = &self.cell_of;
-        let period = g.period.unwrap_or(f64::INFINITY);
-        self.chunks
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                let lo = c * CHUNK;
-                let hi = (lo + CHUNK).min(n_all);
-                chunk.start.clear();
-                chunk.nbr.clear();
-                chunk.xi.clear();
-                if lo >= n {
-                    // All in the tail: no entries.
-                    chunk.start.resize(hi - lo + 1, 0);
-                    return;
-                }
-                chunk.start.push(0);
-                for i in lo..hi {
-                    if i >= n || frozen[i] {
-                        chunk.start.push(chunk.nbr.len() as u32);
-                        continue;
-                    }
-                    let (xi, yi) = (x[i], y[i]);
-                    let old_i = carry.old_index(i);
-                    // The cell binned for this disc (indexed by its index at binning time).
-                    let cell = cell_of[old_i] as usize;
-                    let (cx, cy) = (cell % g.nx, cell / g.nx);
-                    let contacts = carry.contacts_of(old_i);
-                    let scan = |a: usize, b: usize, chunk: &mut ListChunk| {
-                        // Candidates in blocks of BLOCK: the distance test writes each
-                        // candidate's slot and advances the count by the test's outcome (no
-                        // branch to mispredict on the ~1 in 3 that pass), then the hits are
-                        // listed in slot order, so the list is the same as a branchy scan's.
-                        const BLOCK: usize = 32;
-                        let mut hits = [0u32; BLOCK];
-                        let (xr, yr, fr) = (&xs[a..b], &ys[a..b], &fs[a..b]);
-                        for base in (0..xr.len()).step_by(BLOCK) {
-                            let end = (base + BLOCK).min(xr.len());
-                            let mut cnt = 0usize;
-                            for ((k, (&xk, &yk)), &fk) in (base..end)
-                                .zip(xr[base..end].iter().zip(&yr[base..end]))
-                                .zip(&fr[base..end])
-                            {
-                                // An infinite period leaves ddx as it is.
-                                let ddx = min_image(xk - xi, period);
-                                let ddy = yk - yi;
-                                let hit = (ddx * ddx + ddy * ddy < cut2) & !fk;
-                                hits[cnt % BLOCK] = (a + k) as u32;
-                                cnt += hit as usize;
-                            }
-                            for &k in &hits[..cnt] {
-                                let j = if sorted {
-                                    k as usize
-                                } else {
-                                    members[k as usize] as usize
-                                };
-                                if j == i {
-                                    continue;
-                                }
-                                chunk.nbr.push(j as u32);
-                                chunk.xi.push(contacts.get(&carry, old_i, id[j]));
-                            }
-                        }
-                    };
-                    for dy in -1i64..=1 {
-                        let ny = cy as i64 + dy;
-                        if ny < 0 || ny >= g.ny as i64 {
-                            continue;
-                        }
-                        let row = ny as usize * g.nx;
-                        if g.period.is_none() || (cx >= 1 && cx + 1 < g.nx) {
-                            // The row's three cells are one run of the cell-ordered arrays.
-                            let (c0, c1) = (cx.saturating_sub(1), (cx + 1).min(g.nx - 1));
-                            scan(
-                                cell_start[row + c0] as usize,
-                                cell_start[row + c1 + 1] as usize,
-                                chunk,
-                            );
-                        } else {
-                            for dx in -1i64..=1 {
-                                let nx = (cx as i64 + dx).rem_euclid(g.nx as i64) as usize;
-                                scan(
-                                    cell_start[row + nx] as usize,
-                                    cell_start[row + nx + 1] as usize,
-                                    chunk,
-                                );
-                            }
-                        }
-                    }
-                    chunk.start.push(chunk.nbr.len() as u32);
-                }
-            });
-    }
-
     /// Number of list entries (each pair counted twice).
     pub fn entries(&self) -> usize {
         self.chunks.iter().map(|c| c.nbr.len()).sum()
@@ -419,7 +348,8 @@ impl NeighborList {
                 + self.old_ids.capacity())
                 * 4
             + (self.xs.capacity() + self.ys.capacity()) * 8
-            + self.fs.capacity()
+            + self.cls.capacity()
+            + self.mobile_grid.heap_bytes()
     }
 }
 

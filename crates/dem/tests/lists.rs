@@ -1,0 +1,163 @@
+//! The neighbour lists against brute force: with quiet and mobile discs (two skins), every pair
+//! is listed exactly when the rule of `neighbor/build.rs` says so, the list is symmetric, and no
+//! touching pair is ever missing between rebuilds.
+
+mod common;
+use common::*;
+use dem::*;
+
+/// A settled-looking bed at rest (quiet) under a stream falling onto it (mobile), with a few
+/// agitated discs in the bed.
+fn bed_and_stream(seed: u64) -> (Vec<Vec2>, Vec<Vec2>) {
+    let v = 40.0;
+    let (pos, jitter) = random_box(300, 24.0 * D, 30.0 * D, 0.3 * v, seed);
+    let vel = pos
+        .iter()
+        .zip(&jitter)
+        .enumerate()
+        .map(|(k, (p, j))| {
+            if p.y > 12.0 * D {
+                Vec2::new(0.0, -v)
+            } else if k % 7 == 0 {
+                *j
+            } else {
+                Vec2::ZERO
+            }
+        })
+        .collect::<Vec<_>>();
+    // The first disc's velocity is the free stream's.
+    let first = vel.iter().position(|u| *u == Vec2::new(0.0, -v)).unwrap();
+    let (mut pos, mut vel) = (pos, vel);
+    pos.swap(0, first);
+    vel.swap(0, first);
+    (pos, vel)
+}
+
+fn listed(w: &World) -> Vec<Vec<u32>> {
+    let n = w.len();
+    let mut out = vec![vec![]; n];
+    for (c, chunk) in w.neighbors.chunks.iter().enumerate() {
+        for k in 0..chunk.start.len() - 1 {
+            let i = c * neighbor::CHUNK + k;
+            let (a, b) = (chunk.start[k] as usize, chunk.start[k + 1] as usize);
+            out[i] = chunk.nbr[a..b].to_vec();
+        }
+    }
+    out
+}
+
+fn gap(w: &World, i: usize, j: usize) -> f64 {
+    let p = &w.particles;
+    let mut dx = p.x[j] - p.x[i];
+    if let Some(period) = w.walls.lateral.period() {
+        dx = neighbor::min_image(dx, period);
+    }
+    (dx * dx + (p.y[j] - p.y[i]).powi(2)).sqrt()
+}
+
+fn check(lateral: Lateral, seed: u64) {
+    let (pos, vel) = bed_and_stream(seed);
+    let mut w = World::new(spec(pos, vel, 0.8, 0.5, lateral)).unwrap();
+    w.free_flight = false;
+    let mut pipe = Pipeline::new();
+    let (s, sm) = (w.neighbors.skin, w.neighbors.skin_mobile);
+    let mut builds = 0;
+    let mut saw_mobile = (false, false);
+    for _ in 0..600 {
+        pipe.step(&mut w).unwrap();
+        let lists = listed(&w);
+        let n = w.len();
+        let p = &w.particles;
+        if w.neighbors.builds != builds {
+            builds = w.neighbors.builds;
+            let mobile = p.mobile.iter().filter(|&&m| m).count();
+            saw_mobile.0 |= mobile > 0;
+            saw_mobile.1 |= mobile < n;
+            // Just rebuilt: listed exactly by the rule, in both directions.
+            for (i, list) in lists.iter().enumerate() {
+                for j in 0..n {
+                    if i == j {
+                        continue;
+                    }
+                    let cut = if p.mobile[i] || p.mobile[j] { sm } else { s } + D;
+                    let want = gap(&w, i, j) < cut;
+                    let has = list.contains(&(j as u32));
+                    assert_eq!(
+                        has,
+                        want,
+                        "pair {i}-{j} (mobile {} {}) at {:.4} D, cutoff {:.2} D",
+                        p.mobile[i],
+                        p.mobile[j],
+                        gap(&w, i, j) / D,
+                        cut / D
+                    );
+                }
+            }
+        }
+        // Always: every touching pair is listed.
+        for i in 0..n {
+            for j in i + 1..n {
+                if gap(&w, i, j) < D {
+                    assert!(
+                        lists[i].contains(&(j as u32)) && lists[j].contains(&(i as u32)),
+                        "touching pair {i}-{j} is not listed at step {}",
+                        w.step
+                    );
+                }
+            }
+        }
+    }
+    assert!(saw_mobile.0 && saw_mobile.1, "both classes must occur");
+    assert!(builds > 3, "{builds} rebuilds");
+}
+
+#[test]
+fn two_skin_lists_match_brute_force_between_walls() {
+    check(Lateral::Walls { width: 24.0 * D }, 3);
+}
+
+#[test]
+fn two_skin_lists_match_brute_force_periodic() {
+    check(Lateral::Periodic { width: 24.0 * D }, 4);
+}
+
+#[test]
+fn a_narrow_periodic_column_falls_back_to_one_skin() {
+    // W = 4.3 D < 2 (D + s_m) = 4.4 D: the longer reach could see a pair under two images, so
+    // nothing may be mobile.
+    let pos: Vec<Vec2> = (0..30)
+        .map(|k| {
+            Vec2::new(
+                (0.7 + 1.4 * (k % 3) as f64) * D,
+                (0.6 + 1.3 * (k / 3) as f64) * D,
+            )
+        })
+        .collect();
+    let vel = vec![Vec2::new(0.0, -40.0); pos.len()];
+    let mut w = World::new(spec(
+        pos,
+        vel,
+        0.8,
+        0.5,
+        Lateral::Periodic { width: 4.3 * D },
+    ))
+    .unwrap();
+    let mut pipe = Pipeline::new();
+    for _ in 0..50 {
+        pipe.step(&mut w).unwrap();
+        assert!(w.particles.mobile.iter().all(|&m| !m));
+    }
+    // A little wider (4.5 D), and the falling discs near the target are mobile.
+    let pos = (0..w.len()).map(|i| w.particles.pos(i)).collect();
+    let vel = vec![Vec2::new(0.0, -40.0); w.len()];
+    let mut w = World::new(spec(
+        pos,
+        vel,
+        0.8,
+        0.5,
+        Lateral::Periodic { width: 4.5 * D },
+    ))
+    .unwrap();
+    Pipeline::new().step(&mut w).unwrap();
+    assert!(w.particles.mobile.iter().any(|&m| m));
+}
