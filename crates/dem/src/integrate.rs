@@ -68,11 +68,22 @@ fn diagonal(b: &[f64; 4]) -> f64 {
     ((b - a) * (b - a) + (d - c) * (d - c)).sqrt()
 }
 
-fn grow(b: &mut [f64; 4], dx: f64, dy: f64) {
-    b[0] = b[0].min(dx);
-    b[1] = b[1].max(dx);
-    b[2] = b[2].min(dy);
-    b[3] = b[3].max(dy);
+#[inline(always)]
+fn lesser(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
+#[inline(always)]
+fn greater(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
 }
 
 fn union(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
@@ -147,6 +158,12 @@ pub fn kick_drift(
             let fz = &frozen[lo..lo + x.len()];
             let mb = &mobile[lo..lo + x.len()];
             let mut st = DriftStat::default();
+            // Without a branch per disc: frozen discs widen no box (±∞ instead of their
+            // displacement), mobile ones not the quiet box; min and max as plain comparisons (a
+            // NaN displacement is reported below, whatever the boxes hold).
+            let (mut all, mut quiet) = (st.disp_box, st.quiet_box);
+            let (mut frontier, mut bad) = (false, false);
+            let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
             for k in 0..x.len() {
                 vx[k] += half_dt_m * fx[k];
                 vy[k] += half_dt_m * fy[k];
@@ -155,28 +172,48 @@ pub fn kick_drift(
                 y[k] += dt * vy[k];
                 let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
                 let d2 = dx * dx + dy * dy;
-                if fz[k] {
-                    if !d2.is_finite() && st.non_finite.is_none() {
-                        st.non_finite = Some(lo + k);
-                    }
-                    continue;
-                }
+                // NaN fails every comparison; ±inf fails `is_finite`.
+                bad |= !d2.is_finite();
                 let (ex, ey) = (dx - fr.shift.0, dy - fr.shift.1);
                 // Discs within D of the frontier are untouched and fly with the frozen ones: they
                 // may not deviate beyond round-off. The others may stray up to their clearance.
                 let clearance = fr.y_star - yr[k] - fr.reach;
                 let e2 = ex * ex + ey * ey;
-                if e2 > fr.tol2 && (clearance <= 0.0 || e2 >= clearance * clearance) {
-                    st.frontier = true;
-                }
-                grow(&mut st.disp_box, dx, dy);
-                if !mb[k] {
-                    grow(&mut st.quiet_box, dx, dy);
-                }
-                // NaN fails every comparison; ±inf fails `is_finite`.
-                if !d2.is_finite() && st.non_finite.is_none() {
-                    st.non_finite = Some(lo + k);
-                }
+                frontier |=
+                    !fz[k] & (e2 > fr.tol2) & ((clearance <= 0.0) | (e2 >= clearance * clearance));
+                let (lx, hx, ly, hy) = if fz[k] {
+                    (inf, ninf, inf, ninf)
+                } else {
+                    (dx, dx, dy, dy)
+                };
+                all = [
+                    lesser(all[0], lx),
+                    greater(all[1], hx),
+                    lesser(all[2], ly),
+                    greater(all[3], hy),
+                ];
+                let (lx, hx, ly, hy) = if mb[k] {
+                    (inf, ninf, inf, ninf)
+                } else {
+                    (lx, hx, ly, hy)
+                };
+                quiet = [
+                    lesser(quiet[0], lx),
+                    greater(quiet[1], hx),
+                    lesser(quiet[2], ly),
+                    greater(quiet[3], hy),
+                ];
+            }
+            st.disp_box = all;
+            st.quiet_box = quiet;
+            st.frontier = frontier;
+            if bad {
+                st.non_finite = (0..x.len())
+                    .find(|&k| {
+                        let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
+                        !(dx * dx + dy * dy).is_finite()
+                    })
+                    .map(|k| lo + k);
             }
             st
         })
