@@ -115,5 +115,6 @@ pub fn build_world(case: &Case, positions: &[[f64; 2]]) -> Result<World, CaseErr
     };
     let mut w = World::new(spec)?;
     w.neighbors.mobile_speed = f.run.mobile_speed;
+    w.neighbors.mobile_depth = f.run.mobile_depth * case.diameter;
     Ok(w)
 }

@@ -207,6 +207,9 @@ pub struct RunFile {
     /// disturbed sand exceeds this fraction of the free stream's relative speed (tuning only: any
     /// value gives the same contacts).
     pub mobile_speed: f64,
+    /// Every disc within this depth in D below the top of the disturbed sand is mobile (the
+    /// agitated sand behind the shock front; tuning only, like `mobile_speed`).
+    pub mobile_depth: f64,
     /// Write `checkpoint.bin` every this much t̄ (default: every 5 minutes of wall time).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub checkpoint_every_t_bar: Option<f64>,
@@ -227,6 +230,7 @@ impl Default for RunFile {
             skin: 0.5,
             skin_mobile: 1.5,
             mobile_speed: 0.1,
+            mobile_depth: 6.0,
             checkpoint_every_t_bar: None,
             snapshot_times_t_bar: vec![],
         }
@@ -613,6 +617,13 @@ impl CaseFile {
                 "run.mobile_speed",
                 r.mobile_speed,
                 "must be zero or a positive fraction of the free stream's speed",
+            ));
+        }
+        if !(r.mobile_depth.is_finite() && r.mobile_depth >= 0.0) {
+            return Err(bad(
+                "run.mobile_depth",
+                r.mobile_depth,
+                "must be zero or a positive number of diameters",
             ));
         }
         if let Some(ce) = r.checkpoint_every_t_bar {

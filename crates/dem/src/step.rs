@@ -200,8 +200,10 @@ impl Pipeline {
     fn rebuild(&mut self, w: &mut World) -> Result<(), DemError> {
         let period = w.walls.lateral.period();
         w.sync_tail();
+        let skin_m = w.neighbors.mobile_skin(period);
+        let top = disturbed_top(w);
         w.frozen_above = if w.free_flight {
-            frontier_height(w)
+            top + w.disc.diameter + 2.0 * skin_m
         } else {
             f64::INFINITY
         };
@@ -210,7 +212,13 @@ impl Pipeline {
         // the frontier has reached.
         let sorts = w.neighbors.sorts_next();
         let limit = w.rebuild_limit(w.frozen_above);
-        let motion = (reference_velocity(w), w.free_velocity);
+        // The same classes with the shortcut on or off (bar the frozen discs, which touch
+        // nothing), so that both sum the same contacts in the same order.
+        let motion = crate::neighbor::Motion {
+            reference: reference_velocity(w),
+            free: w.free_velocity,
+            agitated_above: top - w.neighbors.mobile_depth,
+        };
         w.neighbors
             .rebuild(&mut w.particles, period, w.frozen_above, limit, motion)?;
         w.settle_tail(limit, sorts);
@@ -361,11 +369,11 @@ fn reference_velocity(w: &World) -> crate::math::Vec2 {
     }
 }
 
-/// Height above which untouched discs can be frozen: the highest disturbed disc (or the target's
-/// contact plane), plus D and two mobile skins, so that the frontier test in the drift (a disc at
+/// The highest disturbed disc (or the target's contact plane) [m]. Untouched discs more than D
+/// and two mobile skins above it can be frozen, so that the frontier test in the drift (a disc at
 /// rest at the top may fall behind the free flight by that much) triggers no earlier than the
 /// mobile discs' spread test.
-fn frontier_height(w: &World) -> f64 {
+fn disturbed_top(w: &World) -> f64 {
     let p = &w.particles;
     let mut top = w.target.y + w.disc.radius();
     // The tail is untouched: only discs before it can be disturbed.
@@ -374,7 +382,7 @@ fn frontier_height(w: &World) -> f64 {
             top = p.y[i];
         }
     }
-    top + w.disc.diameter + 2.0 * w.neighbors.mobile_skin(w.walls.lateral.period())
+    top
 }
 
 /// A disc that has gone through a plane it should be held back by.

@@ -55,16 +55,19 @@ fn gap(w: &World, i: usize, j: usize) -> f64 {
     (dx * dx + (p.y[j] - p.y[i]).powi(2)).sqrt()
 }
 
-fn check(lateral: Lateral, seed: u64) {
+fn check(lateral: Lateral, seed: u64, free_flight: bool) {
     let (pos, vel) = bed_and_stream(seed);
     let mut w = World::new(spec(pos, vel, 0.8, 0.5, lateral)).unwrap();
-    w.free_flight = false;
+    w.free_flight = free_flight;
     let mut pipe = Pipeline::new();
     let (s, sm) = (w.neighbors.skin, w.neighbors.skin_mobile);
     let mut builds = 0;
     let mut saw_mobile = (false, false);
-    for _ in 0..600 {
+    for k in 0..600 {
         pipe.step(&mut w).unwrap();
+        if k == 0 {
+            assert_eq!(w.neighbors.frozen > 0, free_flight, "frozen discs");
+        }
         let lists = listed(&w);
         let n = w.len();
         let p = &w.particles;
@@ -80,7 +83,7 @@ fn check(lateral: Lateral, seed: u64) {
                         continue;
                     }
                     let cut = if p.mobile[i] || p.mobile[j] { sm } else { s } + D;
-                    let want = gap(&w, i, j) < cut;
+                    let want = gap(&w, i, j) < cut && !p.frozen[i] && !p.frozen[j];
                     let has = list.contains(&(j as u32));
                     assert_eq!(
                         has,
@@ -113,12 +116,18 @@ fn check(lateral: Lateral, seed: u64) {
 
 #[test]
 fn two_skin_lists_match_brute_force_between_walls() {
-    check(Lateral::Walls { width: 24.0 * D }, 3);
+    check(Lateral::Walls { width: 24.0 * D }, 3, false);
+}
+
+#[test]
+fn two_skin_lists_match_brute_force_with_the_free_flight_shortcut() {
+    // Frozen discs are listed with no one; the agitated band below the top is mobile.
+    check(Lateral::Walls { width: 24.0 * D }, 5, true);
 }
 
 #[test]
 fn two_skin_lists_match_brute_force_periodic() {
-    check(Lateral::Periodic { width: 24.0 * D }, 4);
+    check(Lateral::Periodic { width: 24.0 * D }, 4, false);
 }
 
 #[test]

@@ -31,6 +31,22 @@ pub const CHUNK: usize = 1024;
 /// nearly cell-ordered, and re-sorting every time cost more than it saved: see the commit log).
 pub const SORT_EVERY: u64 = 16;
 
+/// Default [`NeighborList::mobile_depth`] in D. Tuned on case B1 and paper-a's first 6,000
+/// steps (0 / 3 / 6 / 10 D: B1 1354 / 1291 / 1130 / 1111 rebuilds, 107.0k / 107.0k / 107.1k /
+/// 108.7k list entries; paper-a 676 / – / 474 / – rebuilds, 219k / – / 220k / – entries).
+pub const MOBILE_DEPTH: f64 = 6.0;
+
+/// How the discs move at a rebuild, for telling mobile discs from quiet ones.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion {
+    /// Reference velocity (the disturbed sand's mean) [m/s].
+    pub reference: Vec2,
+    /// Velocity of the free stream [m/s].
+    pub free: Vec2,
+    /// Every non-frozen disc above this height is mobile [m] (+∞: none).
+    pub agitated_above: f64,
+}
+
 /// Default [`NeighborList::mobile_speed`]: a disc is mobile at a rebuild when it moves relative
 /// to the disturbed sand faster than this fraction of the free stream's relative speed. Tuned on
 /// case B1 (0.05 / 0.1 / 0.2: 1165 / 1354 / 1774 rebuilds, 130k / 107k / 104k list entries).
@@ -93,6 +109,10 @@ pub struct NeighborList {
     pub mobile_speed: f64,
     /// Mobile discs at the last rebuild.
     pub mobile: usize,
+    /// Depth below the top of the disturbed sand within which every non-frozen disc is mobile,
+    /// whatever its speed [m] (default [`MOBILE_DEPTH`] D): the sand just behind the shock
+    /// front is agitated, and discs slow at a rebuild there pick up speed before the next.
+    pub mobile_depth: f64,
     /// Disc diameter D [m].
     pub diameter: f64,
     /// Per-chunk entries, current.
@@ -140,6 +160,7 @@ impl NeighborList {
             skin,
             skin_mobile,
             mobile_speed: MOBILE_SPEED,
+            mobile_depth: MOBILE_DEPTH * diameter,
             diameter,
             ..Default::default()
         })
@@ -167,9 +188,9 @@ impl NeighborList {
     /// the list, carrying each pair's tangential history across by stable id. `period` is the
     /// lateral period for periodic sides (positions are wrapped into [0, period) first).
     /// Untouched discs above `frozen_above` [m] are frozen: they get no entries and appear in no
-    /// one's entries. The other discs are mobile when their velocity differs from `reference`
-    /// [m/s] (the target's) by more than [`NeighborList::mobile_speed`] times
-    /// |`free` − `reference`| (`free`: the free stream's velocity), else quiet (see `build.rs`).
+    /// one's entries. The other discs are mobile when their velocity differs from the
+    /// reference by more than [`NeighborList::mobile_speed`] times |free − reference|, or when
+    /// they lie above `motion.agitated_above`, else quiet (see `build.rs`).
     /// Only discs `0..limit` are looked at, binned and (at a re-sort, see
     /// [`NeighborList::sorts_next`]) permuted; the rest (the tail, see `tail.rs`) must be frozen
     /// already and stays so, in place.
@@ -179,7 +200,7 @@ impl NeighborList {
         period: Option<f64>,
         frozen_above: f64,
         limit: usize,
-        (reference, free): (Vec2, Vec2),
+        motion: Motion,
     ) -> Result<(), DemError> {
         let n_all = p.n_local;
         let n = limit.min(n_all);
@@ -201,9 +222,12 @@ impl NeighborList {
         }
         let mut frozen = n_all - n;
         let skin_m = self.mobile_skin(period);
-        let thr = self.mobile_speed * (free - reference).norm();
-        let thr2 = if skin_m > self.skin {
-            thr * thr
+        let reference = motion.reference;
+        let thr = self.mobile_speed * (motion.free - reference).norm();
+        let longer = skin_m > self.skin;
+        let thr2 = if longer { thr * thr } else { f64::INFINITY };
+        let above = if longer {
+            motion.agitated_above
         } else {
             f64::INFINITY
         };
@@ -211,7 +235,7 @@ impl NeighborList {
             let f = p.untouched[i] && p.y[i] > frozen_above;
             let (dvx, dvy) = (p.vx[i] - reference.x, p.vy[i] - reference.y);
             p.frozen[i] = f;
-            p.mobile[i] = !f && dvx * dvx + dvy * dvy > thr2;
+            p.mobile[i] = !f && (dvx * dvx + dvy * dvy > thr2 || p.y[i] > above);
             frozen += f as usize;
         }
         self.frozen = frozen;
