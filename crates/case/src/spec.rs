@@ -229,8 +229,8 @@ impl Default for RunFile {
             profile_times_t_bar: vec![],
             skin: 0.5,
             skin_mobile: 1.5,
-            mobile_speed: 0.1,
-            mobile_depth: 6.0,
+            mobile_speed: dem::neighbor::MOBILE_SPEED,
+            mobile_depth: dem::neighbor::MOBILE_DEPTH,
             checkpoint_every_t_bar: None,
             snapshot_times_t_bar: vec![],
         }

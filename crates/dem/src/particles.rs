@@ -72,8 +72,9 @@ pub struct Particles {
     /// True when the disc is in free flight far enough from every disturbance that it cannot be
     /// reached before the next rebuild: it has no neighbour entries and is only drifted.
     pub frozen: Vec<bool>,
-    /// True when the disc was mobile at the last rebuild (moving relative to the target, see
-    /// [`crate::neighbor::NeighborList::rebuild`]): its pairs are listed with the longer skin.
+    /// True when the disc was mobile at the last rebuild (moving relative to the disturbed sand,
+    /// or in the agitated band below its top; see [`crate::neighbor::NeighborList::rebuild`]):
+    /// its pairs are listed with the longer skin.
     pub mobile: Vec<bool>,
     /// x1 positions at the last neighbour rebuild [m].
     pub x_ref: Vec<f64>,

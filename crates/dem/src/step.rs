@@ -201,7 +201,7 @@ impl Pipeline {
         let period = w.walls.lateral.period();
         w.sync_tail();
         let skin_m = w.neighbors.mobile_skin(period);
-        let top = disturbed_top(w);
+        let (top, reference) = disturbed(w);
         w.frozen_above = if w.free_flight {
             top + w.disc.diameter + 2.0 * skin_m
         } else {
@@ -215,7 +215,7 @@ impl Pipeline {
         // The same classes with the shortcut on or off (bar the frozen discs, which touch
         // nothing), so that both sum the same contacts in the same order.
         let motion = crate::neighbor::Motion {
-            reference: reference_velocity(w),
+            reference,
             free: w.free_velocity,
             agitated_above: top - w.neighbors.mobile_depth,
         };
@@ -228,7 +228,7 @@ impl Pipeline {
             w.tail,
             &w.target,
             w.disc.radius(),
-            (w.neighbors.skin, w.neighbors.mobile_skin(period)),
+            (w.neighbors.skin, skin_m),
         );
         w.target.y_ref = w.target.y;
         self.counters.rebuilds += 1;
@@ -348,41 +348,34 @@ fn list_stale(w: &World, d: &integrate::DriftStat) -> Option<Stale> {
     None
 }
 
-/// Velocity the mobile discs are told apart from at a rebuild [m/s]: the mean velocity of the
-/// discs that have touched something (the compacted sand, at rest on a fixed target, moving with a
-/// free one, rebounding as a whole at the end), or the target's while none has.
-fn reference_velocity(w: &World) -> crate::math::Vec2 {
+/// The disturbed sand (the discs that have touched something) at a rebuild, in one pass.
+/// - The highest disturbed disc, or the target's contact plane [m]. Untouched discs more than D
+///   and two mobile skins above it can be frozen, so that the frontier test in the drift (a disc
+///   at rest at the top may fall behind the free flight by that much) triggers no earlier than
+///   the mobile discs' spread test.
+/// - The velocity mobile discs are told apart from [m/s]: the mean velocity of the disturbed sand
+///   (at rest on a fixed target, moving with a free one, rebounding as a whole at the end), or
+///   the target's while nothing is disturbed.
+fn disturbed(w: &World) -> (f64, crate::math::Vec2) {
     let p = &w.particles;
+    let mut top = w.target.y + w.disc.radius();
     let (mut sx, mut sy, mut k) = (0.0, 0.0, 0usize);
-    // The tail is untouched. A plain sum in index order: deterministic.
+    // The tail is untouched: only discs before it can be disturbed. A plain sum in index order:
+    // deterministic.
     for i in 0..w.tail.min(p.n_local) {
         if !p.untouched[i] {
+            top = top.max(p.y[i]);
             sx += p.vx[i];
             sy += p.vy[i];
             k += 1;
         }
     }
-    if k == 0 {
+    let reference = if k == 0 {
         crate::math::Vec2::new(0.0, w.target.v)
     } else {
         crate::math::Vec2::new(sx / k as f64, sy / k as f64)
-    }
-}
-
-/// The highest disturbed disc (or the target's contact plane) [m]. Untouched discs more than D
-/// and two mobile skins above it can be frozen, so that the frontier test in the drift (a disc at
-/// rest at the top may fall behind the free flight by that much) triggers no earlier than the
-/// mobile discs' spread test.
-fn disturbed_top(w: &World) -> f64 {
-    let p = &w.particles;
-    let mut top = w.target.y + w.disc.radius();
-    // The tail is untouched: only discs before it can be disturbed.
-    for i in 0..w.tail.min(p.n_local) {
-        if !p.untouched[i] && p.y[i] > top {
-            top = p.y[i];
-        }
-    }
-    top
+    };
+    (top, reference)
 }
 
 /// A disc that has gone through a plane it should be held back by.

@@ -183,6 +183,8 @@ impl NeighborList {
         let cell_of = &self.cell_of;
         let periodic = g.period.is_some();
         let period = g.period.unwrap_or(f64::INFINITY);
+        // Rows of the main grid that have cell runs (see `bin`).
+        let rows = (0, (cell_start.len() - 1) / g.nx - 1);
         self.chunks
             .par_iter_mut()
             .enumerate()
@@ -267,8 +269,6 @@ impl NeighborList {
                             }
                         }
                     };
-                    // Rows of the main grid that have cell runs (see `bin`).
-                    let rows = (0, (cell_start.len() - 1) / g.nx - 1);
                     if mobile[i] {
                         scan_grid(&main, cell_start, rows, 2, cutm2, MOBILE, chunk);
                     } else {
