@@ -237,12 +237,19 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
                 let i = (c * CHUNK + k) as u32;
                 nbr[start[k] as usize..start[k + 1] as usize]
                     .iter()
-                    .all(|&j| j != i)
+                    .all(|&j| j > i)
             });
         if !ok {
             return Err(bad(format!("damaged neighbour list in chunk {c}")));
         }
-        chunks.push(ListChunk { start, nbr, xi });
+        let mut chunk = ListChunk {
+            start,
+            nbr,
+            xi,
+            reach: 0,
+        };
+        chunk.measure_reach(c);
+        chunks.push(chunk);
     }
     let mut cands: [Vec<u32>; 3] = Default::default();
     for c in cands.iter_mut() {

@@ -1,7 +1,14 @@
-//! Disc–disc forces over the full neighbour list, parallel over fixed chunks of discs.
+//! Disc–disc forces over the half neighbour list, parallel over fixed chunks of discs.
 //!
-//! Each disc sums the forces of its own list entries in list order and writes only its own
-//! force, torque and history entries, so the result is the same bits on any number of threads.
+//! Each pair is evaluated once, by the chunk of its lower index, which adds the force to its own
+//! disc and subtracts it from the partner (the kernel is exactly antisymmetric, see
+//! [`ContactModel::force`], so this is the force the partner would compute). A chunk's partners
+//! lie in the chunk itself or at most `reach` chunks ahead ([`crate::neighbor::ListChunk::reach`]),
+//! so the chunks are coloured c mod (reach + 1): the chunks of one colour write disjoint slices
+//! (their own and the `reach` after) and run in parallel; the colours run one after another.
+//! Every force is thus summed in an order fixed by the list alone (the contributions of lower
+//! chunks in colour order, then the disc's own chunk in index order), the same bits on any
+//! number of threads.
 
 use crate::contact::ContactModel;
 use crate::math::Vec2;
@@ -16,7 +23,7 @@ pub struct PairStat {
     pub max_overlap: f64,
     /// Disc with that overlap and its partner (array indices).
     pub at: (u32, u32),
-    /// Number of touching (ordered) pairs.
+    /// Number of touching pairs.
     pub contacts: u64,
 }
 
@@ -35,8 +42,15 @@ pub fn pair_forces(
     stats: &mut Vec<PairStat>,
 ) {
     let n = n.min(p.n_local);
+    let nchunks = n.div_ceil(CHUNK).min(lists.len());
     stats.clear();
-    stats.resize(n.div_ceil(CHUNK), PairStat::default());
+    stats.resize(nchunks, PairStat::default());
+    let colours = 1 + lists[..nchunks]
+        .iter()
+        .map(|l| l.reach as usize)
+        .max()
+        .unwrap_or(0);
+    let span = colours * CHUNK;
     let Particles {
         x,
         y,
@@ -52,64 +66,82 @@ pub fn pair_forces(
     let (x, y, vx, vy, omega) = (&x[..], &y[..], &vx[..], &vy[..], &omega[..]);
     let radius = 0.5 * diameter;
     let d2 = diameter * diameter;
-    lists
-        .par_iter_mut()
-        .zip(fx[..n].par_chunks_mut(CHUNK))
-        .zip(fy[..n].par_chunks_mut(CHUNK))
-        .zip(tq[..n].par_chunks_mut(CHUNK))
-        .zip(untouched[..n].par_chunks_mut(CHUNK))
-        .zip(stats.par_iter_mut())
-        .enumerate()
-        .for_each(|(c, (((((list, fx), fy), tq), untouched), stat))| {
-            let lo = c * CHUNK;
-            let mut st = PairStat::default();
-            for k in 0..fx.len() {
-                let i = lo + k;
-                let (xi, yi) = (x[i], y[i]);
-                let vi = Vec2::new(vx[i], vy[i]);
-                let wi = omega[i];
-                let mut f = Vec2::ZERO;
-                let mut t = 0.0;
-                let mut touching = false;
-                let (a, b) = (list.start[k] as usize, list.start[k + 1] as usize);
-                for e in a..b {
-                    let j = list.nbr[e] as usize;
-                    let mut dx = x[j] - xi;
-                    if let Some(w) = period {
-                        dx = min_image(dx, w);
-                    }
-                    let dy = y[j] - yi;
-                    let r2 = dx * dx + dy * dy;
-                    if r2 >= d2 {
-                        // Only a contact that just ended has history to discard; skip the store
-                        // for the many entries that are already zero.
-                        if list.xi[e] != 0.0 {
-                            list.xi[e] = 0.0;
+    for colour in 0..colours.min(nchunks) {
+        // Group g holds chunk c = colour + g·colours (the writer) and the chunks it reaches.
+        let lo = colour * CHUNK;
+        lists[colour..nchunks]
+            .par_iter_mut()
+            .step_by(colours)
+            .zip(fx[lo..n].par_chunks_mut(span))
+            .zip(fy[lo..n].par_chunks_mut(span))
+            .zip(tq[lo..n].par_chunks_mut(span))
+            .zip(untouched[lo..n].par_chunks_mut(span))
+            .zip(stats[colour..].par_iter_mut().step_by(colours))
+            .enumerate()
+            .for_each(|(g, (((((list, fx), fy), tq), untouched), stat))| {
+                let base = lo + g * span;
+                if colour == 0 {
+                    // No chunk has written to this group yet, and none of a later colour will
+                    // before this chunk's turn: clear it.
+                    fx.fill(0.0);
+                    fy.fill(0.0);
+                    tq.fill(0.0);
+                }
+                let mut st = PairStat::default();
+                for k in 0..CHUNK.min(n - base) {
+                    let i = base + k;
+                    let (xi, yi) = (x[i], y[i]);
+                    let vi = Vec2::new(vx[i], vy[i]);
+                    let wi = omega[i];
+                    let mut f = Vec2::ZERO;
+                    let mut t = 0.0;
+                    let mut touching = false;
+                    let (a, b) = (list.start[k] as usize, list.start[k + 1] as usize);
+                    for e in a..b {
+                        let j = list.nbr[e] as usize;
+                        let mut dx = x[j] - xi;
+                        if let Some(w) = period {
+                            dx = min_image(dx, w);
                         }
-                        continue;
+                        let dy = y[j] - yi;
+                        let r2 = dx * dx + dy * dy;
+                        if r2 >= d2 {
+                            // Only a contact that just ended has history to discard; skip the
+                            // store for the many entries that are already zero.
+                            if list.xi[e] != 0.0 {
+                                list.xi[e] = 0.0;
+                            }
+                            continue;
+                        }
+                        let r = r2.sqrt();
+                        let nrm = Vec2::new(dx / r, dy / r);
+                        let overlap = diameter - r;
+                        let w = vi - Vec2::new(vx[j], vy[j]);
+                        let spin = radius * (wi + omega[j]);
+                        let (fc, ft) = model.force(overlap, nrm, w, spin, dt, &mut list.xi[e]);
+                        f += fc;
+                        t += radius * ft;
+                        // j > i lies in this group (the reach), so below base + span.
+                        let jl = j - base;
+                        fx[jl] -= fc.x;
+                        fy[jl] -= fc.y;
+                        tq[jl] += radius * ft;
+                        untouched[jl] = false;
+                        st.contacts += 1;
+                        touching = true;
+                        if overlap > st.max_overlap {
+                            st.max_overlap = overlap;
+                            st.at = (i as u32, j as u32);
+                        }
                     }
-                    let r = r2.sqrt();
-                    let nrm = Vec2::new(dx / r, dy / r);
-                    let overlap = diameter - r;
-                    let w = vi - Vec2::new(vx[j], vy[j]);
-                    let spin = radius * (wi + omega[j]);
-                    let (fc, ft) = model.force(overlap, nrm, w, spin, dt, &mut list.xi[e]);
-                    f += fc;
-                    t += radius * ft;
-                    st.contacts += 1;
-                    touching = true;
-                    if overlap > st.max_overlap {
-                        st.max_overlap = overlap;
-                        st.at = (i as u32, j as u32);
+                    fx[k] += f.x;
+                    fy[k] += f.y;
+                    tq[k] += t;
+                    if touching {
+                        untouched[k] = false;
                     }
                 }
-                fx[k] = f.x;
-                fy[k] = f.y;
-                tq[k] = t;
-                if touching {
-                    untouched[k] = false;
-                }
-            }
-            *stat = st;
-        });
+                *stat = st;
+            });
+    }
 }

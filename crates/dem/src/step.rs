@@ -51,7 +51,7 @@ pub struct Counters {
     pub rebuilds: u64,
     /// Sum over steps of the discs integrated (not in the deferred tail).
     pub disc_steps: u64,
-    /// Sum over steps of the neighbour-list entries (each pair twice).
+    /// Sum over steps of the neighbour-list entries (pairs, each listed once).
     pub entry_steps: u64,
     /// Sum over steps of the touching disc pairs.
     pub contact_steps: u64,
@@ -267,7 +267,7 @@ impl Pipeline {
                 worst = *s;
             }
         }
-        w.pair_contacts = pairs / 2;
+        w.pair_contacts = pairs;
         w.peak_overlap = w.peak_overlap.max(worst.max_overlap).max(wf.max_overlap.0);
         self.timers.walls += self.tick() - t1;
         let p: &Particles = &w.particles;

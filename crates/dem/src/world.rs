@@ -340,9 +340,8 @@ impl World {
                     let dy = p.y[j] - p.y[i];
                     let rr = (dx * dx + dy * dy).sqrt();
                     if rr < d {
-                        // Each pair is listed twice.
-                        e +=
-                            0.25 * kn * (d - rr) * (d - rr) + 0.25 * ks * list.xi[en] * list.xi[en];
+                        // Each pair is listed once.
+                        e += 0.5 * kn * (d - rr) * (d - rr) + 0.5 * ks * list.xi[en] * list.xi[en];
                     }
                 }
             }

@@ -1,6 +1,6 @@
 //! The neighbour lists against brute force: with quiet and mobile discs (two skins), every pair
-//! is listed exactly when the rule of `neighbor/build.rs` says so, the list is symmetric, and no
-//! touching pair is ever missing between rebuilds.
+//! is listed exactly when the rule of `neighbor/build.rs` says so, once (under its lower index),
+//! each chunk's reach covers its entries, and no touching pair is ever missing between rebuilds.
 
 mod common;
 use common::*;
@@ -33,6 +33,8 @@ fn bed_and_stream(seed: u64) -> (Vec<Vec2>, Vec<Vec2>) {
     (pos, vel)
 }
 
+/// Each disc's partners, from both sides of the half list (checked to hold each pair once,
+/// under its lower index, within the chunk's reach).
 fn listed(w: &World) -> Vec<Vec<u32>> {
     let n = w.len();
     let mut out = vec![vec![]; n];
@@ -40,7 +42,17 @@ fn listed(w: &World) -> Vec<Vec<u32>> {
         for k in 0..chunk.start.len() - 1 {
             let i = c * neighbor::CHUNK + k;
             let (a, b) = (chunk.start[k] as usize, chunk.start[k + 1] as usize);
-            out[i] = chunk.nbr[a..b].to_vec();
+            for &j in &chunk.nbr[a..b] {
+                assert!(j as usize > i, "entry {i}-{j} under the higher index");
+                assert!(
+                    j as usize / neighbor::CHUNK <= c + chunk.reach as usize,
+                    "entry {i}-{j} beyond chunk {c}'s reach {}",
+                    chunk.reach
+                );
+                assert!(!out[i].contains(&j), "pair {i}-{j} listed twice");
+                out[i].push(j);
+                out[j as usize].push(i as u32);
+            }
         }
     }
     out
@@ -76,7 +88,7 @@ fn check(lateral: Lateral, seed: u64, free_flight: bool) {
             let mobile = p.mobile.iter().filter(|&&m| m).count();
             saw_mobile.0 |= mobile > 0;
             saw_mobile.1 |= mobile < n;
-            // Just rebuilt: listed exactly by the rule, in both directions.
+            // Just rebuilt: listed exactly by the rule.
             for (i, list) in lists.iter().enumerate() {
                 for j in 0..n {
                     if i == j {

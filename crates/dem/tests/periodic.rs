@@ -48,14 +48,11 @@ fn state(w: &World) -> [[f64; 8]; 2] {
     out
 }
 
-/// Tangential history ξ stored under disc id 0 for its neighbour id 1 (0 if not listed).
+/// Tangential history ξ of the pair of disc ids 0 and 1 (0 if not listed).
 fn pair_xi(w: &World) -> f64 {
     let p = &w.particles;
     let (i, j) = (p.index_of(0).unwrap(), p.index_of(1).unwrap());
-    let list = &w.neighbors.chunks[0];
-    (list.start[i] as usize..list.start[i + 1] as usize)
-        .find(|&e| list.nbr[e] as usize == j)
-        .map_or(0.0, |e| list.xi[e])
+    w.neighbors.history(i, j).unwrap_or(0.0)
 }
 
 #[test]

@@ -1,104 +1,140 @@
 //! Contact history across neighbour rebuilds.
 //!
-//! History lives beside each neighbour-list entry (one ξ per entry, see
-//! [`crate::neighbor::ListChunk`]). When the list is rebuilt and the discs are re-sorted, array
-//! indices change, so a pair's ξ is found again by the stable ids of its discs: the new entry
-//! (i, j) looks up disc i's old entries for the id of j. Entries whose ξ is zero (no contact, or a
+//! History lives beside each neighbour-list entry (one ξ per pair, see
+//! [`crate::neighbor::ListChunk`]; the list is a half list, so a pair has one entry, under the
+//! lower array index). When the list is rebuilt and the discs are re-sorted, array indices change
+//! and a pair may end up under its other disc, so a pair's ξ is found again by the stable ids of
+//! its discs: before the new list is built, the previous list's contacts are gathered into a
+//! table that holds each contact under both its discs ([`OldContacts::gather`]); the new entry
+//! (i, j) then looks up disc i's row for the id of j. Entries whose ξ is zero (no contact, or a
 //! contact with no tangential displacement, which behaves identically) are not carried, so ended
 //! contacts are pruned at every rebuild.
 
 use crate::neighbor::{ListChunk, CHUNK};
 
-/// Read-only view of the previous list, for carrying history into the new one.
-pub struct Carry<'a> {
-    /// The previous list, in the previous array order.
-    pub old: &'a [ListChunk],
-    /// Stable ids in the previous array order.
-    pub old_ids: &'a [u32],
-    /// New index → previous index, when the store was re-sorted (`None`: indices unchanged).
-    pub perm: Option<&'a [u32]>,
-}
-
-impl Carry<'_> {
-    /// The previous index of the disc now at `i`.
-    #[inline]
-    pub fn old_index(&self, i: usize) -> usize {
-        self.perm.map_or(i, |p| p[i] as usize)
-    }
-
-    /// The ξ of the previous entry (old disc `old_i`, neighbour with stable id `id_j`), or 0.
-    #[inline]
-    pub fn lookup(&self, old_i: usize, id_j: u32) -> f64 {
-        let Some(chunk) = self.old.get(old_i / CHUNK) else {
-            return 0.0;
-        };
-        let k = old_i % CHUNK;
-        if k + 1 >= chunk.start.len() {
-            return 0.0;
-        }
-        let (a, b) = (chunk.start[k] as usize, chunk.start[k + 1] as usize);
-        for e in a..b {
-            let xi = chunk.xi[e];
-            if xi != 0.0 && self.old_ids[chunk.nbr[e] as usize] == id_j {
-                return xi;
-            }
-        }
-        0.0
-    }
-
-    /// The touching entries (ξ ≠ 0) of old disc `old_i`, gathered once per disc so that each of
-    /// its new entries is matched against a few ids instead of rescanning the old list.
-    #[inline]
-    pub fn contacts_of(&self, old_i: usize) -> OldContacts {
-        let mut out = OldContacts::default();
-        let Some(chunk) = self.old.get(old_i / CHUNK) else {
-            return out;
-        };
-        let k = old_i % CHUNK;
-        if k + 1 >= chunk.start.len() {
-            return out;
-        }
-        for e in chunk.start[k] as usize..chunk.start[k + 1] as usize {
-            let xi = chunk.xi[e];
-            if xi != 0.0 {
-                if out.len == OldContacts::CAP {
-                    out.overflow = true;
-                    break;
-                }
-                out.ids[out.len] = self.old_ids[chunk.nbr[e] as usize];
-                out.xi[out.len] = xi;
-                out.len += 1;
-            }
-        }
-        out
-    }
-}
-
-/// Up to [`OldContacts::CAP`] (id, ξ) of one disc's previous contacts.
-#[derive(Clone, Copy, Debug, Default)]
+/// The contacts (ξ ≠ 0) of the previous list, in the previous array order, each under both of
+/// its discs (CSR by previous index). Scratch of the rebuild: no allocation once warm.
+#[derive(Clone, Debug, Default)]
 pub struct OldContacts {
-    ids: [u32; Self::CAP],
-    xi: [f64; Self::CAP],
-    len: usize,
-    overflow: bool,
+    /// `start[i]..start[i + 1]` are the contacts of previous disc i (`n + 1` entries).
+    start: Vec<u32>,
+    /// Stable id of the partner.
+    id: Vec<u32>,
+    /// ξ of the contact [m].
+    xi: Vec<f64>,
+    /// The contacts once each: (disc, partner, ξ).
+    pairs: Vec<(u32, u32, f64)>,
 }
 
-impl OldContacts {
-    /// More contacts than a disc can have without overlapping beyond the run's limit.
-    pub const CAP: usize = 12;
+/// One disc's previous contacts.
+#[derive(Clone, Copy, Debug)]
+pub struct Row<'a> {
+    id: &'a [u32],
+    xi: &'a [f64],
+}
 
-    /// The ξ of the previous contact with the disc of stable id `id_j`, or 0 (falls back to the
-    /// old list when the disc had more than [`OldContacts::CAP`] contacts).
+impl Row<'_> {
+    /// The ξ of the previous contact with the disc of stable id `id_j` [m], or 0.
     #[inline]
-    pub fn get(&self, carry: &Carry, old_i: usize, id_j: u32) -> f64 {
-        if self.overflow {
-            return carry.lookup(old_i, id_j);
-        }
-        for k in 0..self.len {
-            if self.ids[k] == id_j {
+    pub fn get(&self, id_j: u32) -> f64 {
+        for (k, &id) in self.id.iter().enumerate() {
+            if id == id_j {
                 return self.xi[k];
             }
         }
         0.0
+    }
+}
+
+impl OldContacts {
+    /// Gather the contacts of `old` (a half list over `n` discs; `old_ids` their stable ids, in
+    /// the same order). An empty `old` (the first build) gives no contacts.
+    pub fn gather(&mut self, old: &[ListChunk], old_ids: &[u32], n: usize) {
+        // The contacts, once each, as (disc, partner, ξ).
+        self.pairs.clear();
+        for (c, chunk) in old.iter().enumerate() {
+            for k in 0..chunk.start.len().saturating_sub(1) {
+                let i = (c * CHUNK + k) as u32;
+                let (a, b) = (chunk.start[k] as usize, chunk.start[k + 1] as usize);
+                for (&j, &xi) in chunk.nbr[a..b].iter().zip(&chunk.xi[a..b]) {
+                    if xi != 0.0 {
+                        self.pairs.push((i, j, xi));
+                    }
+                }
+            }
+        }
+        // Count into start[i + 2], prefix-sum so start[i + 1] is row i's beginning, fill using
+        // start[i + 1] as the cursor: afterwards start[i]..start[i + 1] is row i.
+        self.start.clear();
+        self.start.resize(n + 2, 0);
+        for &(i, j, _) in &self.pairs {
+            self.start[i as usize + 2] += 1;
+            self.start[j as usize + 2] += 1;
+        }
+        for i in 2..n + 2 {
+            self.start[i] += self.start[i - 1];
+        }
+        let total = self.start[n + 1] as usize;
+        self.id.clear();
+        self.id.resize(total, 0);
+        self.xi.clear();
+        self.xi.resize(total, 0.0);
+        for &(i, j, xi) in &self.pairs {
+            for (a, b) in [(i as usize, j as usize), (j as usize, i as usize)] {
+                let s = self.start[a + 1] as usize;
+                self.id[s] = old_ids[b];
+                self.xi[s] = xi;
+                self.start[a + 1] += 1;
+            }
+        }
+        self.start.truncate(n + 1);
+    }
+
+    /// The previous contacts of previous disc `old_i` (none when out of range).
+    #[inline]
+    pub fn of(&self, old_i: usize) -> Row<'_> {
+        match (self.start.get(old_i), self.start.get(old_i + 1)) {
+            (Some(&a), Some(&b)) => Row {
+                id: &self.id[a as usize..b as usize],
+                xi: &self.xi[a as usize..b as usize],
+            },
+            _ => Row { id: &[], xi: &[] },
+        }
+    }
+
+    /// Heap bytes held.
+    pub fn heap_bytes(&self) -> usize {
+        (self.start.capacity() + self.id.capacity()) * 4
+            + self.xi.capacity() * 8
+            + self.pairs.capacity() * 16
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_contact_is_found_from_both_discs() {
+        // Disc 0 touches 2 (ξ = 0.5) and lists 1 with no contact; disc 1 touches 2 (ξ = −0.25).
+        let chunk = ListChunk {
+            start: vec![0, 2, 3, 3],
+            nbr: vec![1, 2, 2],
+            xi: vec![0.0, 0.5, -0.25],
+            reach: 0,
+        };
+        let ids = [10, 11, 12];
+        let mut t = OldContacts::default();
+        t.gather(&[chunk], &ids, 3);
+        assert_eq!(t.of(0).get(12), 0.5);
+        assert_eq!(t.of(2).get(10), 0.5);
+        assert_eq!(t.of(1).get(12), -0.25);
+        assert_eq!(t.of(2).get(11), -0.25);
+        assert_eq!(t.of(0).get(11), 0.0);
+        assert_eq!(t.of(1).get(10), 0.0);
+        assert_eq!(t.of(3).get(10), 0.0);
+        // The first build: nothing carried.
+        t.gather(&[], &ids, 3);
+        assert_eq!(t.of(2).get(10), 0.0);
     }
 }

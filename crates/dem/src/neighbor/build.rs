@@ -8,13 +8,12 @@
 //! - *quiet* (the rest, mostly the compacted sand): listed with quiet discs within D + s.
 //!
 //! So pair (i, j) is listed iff its distance is below D + s_m when either disc is mobile and
-//! below D + s when both are quiet: the same rule seen from i and from j, so the list stays a
-//! full, symmetric one. Mobile discs scan ±2 cells (a cell is at least D + s, and s_m ≤ D + 2s);
+//! below D + s when both are quiet: the same rule seen from i and from j, so keeping only the
+//! partners j > i of each disc lists every such pair exactly once (a half list). Mobile discs scan ±2 cells (a cell is at least D + s, and s_m ≤ D + 2s);
 //! quiet discs scan ±1 cell for quiet partners and ±2 cells of a second grid that holds only the
 //! mobile discs, for mobile partners. With no mobile disc this is exactly the one-class scan.
 
 use super::{min_image, Grid, ListChunk, NeighborList, CHUNK};
-use crate::contact::history;
 use crate::particles::Particles;
 use rayon::prelude::*;
 
@@ -160,12 +159,13 @@ impl NeighborList {
         let cutm = self.diameter + skin_m;
         let cutm2 = cutm * cutm;
         let cell_start = &self.cell_start;
-        // Without a re-sort the indices did not change: old index = new index.
-        let carry = history::Carry {
-            old: &self.spare,
-            old_ids: if sorted { &self.old_ids } else { &p.id },
-            perm: if sorted { Some(&self.perm) } else { None },
-        };
+        // The previous contacts, under both their discs and by previous index. Without a
+        // re-sort the indices did not change: old index = new index.
+        let old_ids = if sorted { &self.old_ids } else { &p.id };
+        self.old_contacts.gather(&self.spare, old_ids, n_all);
+        let old_contacts = &self.old_contacts;
+        let perm = sorted.then_some(&self.perm[..]);
+        let old_index = |i: usize| perm.map_or(i, |p| p[i] as usize);
         let (x, y, id, frozen, mobile) = (&p.x, &p.y, &p.id, &p.frozen, &p.mobile);
         let main = Source {
             x: &self.xs,
@@ -197,6 +197,7 @@ impl NeighborList {
                 if lo >= n {
                     // All in the tail: no entries.
                     chunk.start.resize(hi - lo + 1, 0);
+                    chunk.reach = 0;
                     return;
                 }
                 chunk.start.push(0);
@@ -206,11 +207,11 @@ impl NeighborList {
                         continue;
                     }
                     let (xi, yi) = (x[i], y[i]);
-                    let old_i = carry.old_index(i);
+                    let old_i = old_index(i);
                     // The cell binned for this disc (indexed by its index at binning time).
                     let cell = cell_of[old_i] as usize;
                     let (cx, cy) = (cell % g.nx, cell / g.nx);
-                    let contacts = carry.contacts_of(old_i);
+                    let contacts = old_contacts.of(old_i);
                     // Candidates of slots a..b of `src` closer than sqrt(cut2) and of class at
                     // most `max_class`, in blocks of BLOCK: the distance test writes each
                     // candidate's slot and advances the count by the test's outcome (no branch to
@@ -241,11 +242,11 @@ impl NeighborList {
                             }
                             for &k in &hits[..cnt] {
                                 let j = src.map.map_or(k as usize, |m| m[k as usize] as usize);
-                                if j == i {
+                                if j <= i {
                                     continue;
                                 }
                                 chunk.nbr.push(j as u32);
-                                chunk.xi.push(contacts.get(&carry, old_i, id[j]));
+                                chunk.xi.push(contacts.get(id[j]));
                             }
                         }
                     };
@@ -280,6 +281,7 @@ impl NeighborList {
                     }
                     chunk.start.push(chunk.nbr.len() as u32);
                 }
+                chunk.measure_reach(c);
             });
     }
 }

@@ -1,12 +1,12 @@
 //! Cell grid and Verlet neighbour list with two skins.
 //!
 //! At each rebuild the discs are binned on a uniform grid of cells no smaller than the list
-//! cutoff D + skin, re-sorted by cell (so neighbours sit close in memory), and a *full* list is
-//! built: every pair within the cutoff appears under both discs. Each entry carries the pair's
-//! tangential history ξ; the two copies of a pair evolve bit-for-bit identically because the
-//! contact kernel is exactly antisymmetric (see [`crate::contact::ContactModel::force`]), which
-//! lets every disc sum its own forces in a fixed order with no write conflicts: the force pass is
-//! parallel over fixed chunks of discs and deterministic for any number of threads.
+//! cutoff D + skin, re-sorted by cell (so neighbours sit close in memory), and a *half* list is
+//! built: every pair within the cutoff appears once, under its lower array index. Each entry
+//! carries the pair's tangential history ξ. The force pass evaluates each pair once and gives
+//! both discs their share (Newton's third law); it stays parallel and deterministic by colouring
+//! the chunks of discs (see [`crate::pairs`]), which needs to know how many chunks ahead a
+//! chunk's entries reach ([`ListChunk::reach`]).
 //!
 //! Pairs of *quiet* discs (the compacted sand) are listed within D + s, pairs with a *mobile*
 //! disc (the free stream and the shock, which close gaps at up to v0) within D + s_m, s_m > s
@@ -52,15 +52,27 @@ pub struct Motion {
 /// case B1 (0.05 / 0.1 / 0.2: 1165 / 1354 / 1774 rebuilds, 130k / 107k / 104k list entries).
 pub const MOBILE_SPEED: f64 = 0.1;
 
-/// The neighbour entries of one chunk of consecutive discs (CSR layout).
+/// The neighbour entries of one chunk of consecutive discs (CSR layout, half list: disc i lists
+/// only neighbours j > i).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ListChunk {
     /// `start[k]..start[k+1]` are the entries of the chunk's k-th disc.
     pub start: Vec<u32>,
-    /// Array index of the neighbour.
+    /// Array index of the neighbour, above the disc's own.
     pub nbr: Vec<u32>,
     /// Tangential history ξ of the pair [m]; 0 when not in contact.
     pub xi: Vec<f64>,
+    /// How many chunks ahead the entries reach: chunk c's neighbours all lie in chunks
+    /// c ..= c + reach (kept by whoever writes `nbr`; see [`ListChunk::measure_reach`]).
+    pub reach: u32,
+}
+
+impl ListChunk {
+    /// Set [`ListChunk::reach`] from the entries, for the chunk at position `c`.
+    pub fn measure_reach(&mut self, c: usize) {
+        let top = self.nbr.iter().max().map_or(0, |&j| j as usize / CHUNK);
+        self.reach = top.saturating_sub(c) as u32;
+    }
 }
 
 /// The uniform binning grid of the last rebuild.
@@ -135,6 +147,7 @@ pub struct NeighborList {
     cls: Vec<u8>,
     mobile_grid: build::MobileGrid,
     old_ids: Vec<u32>,
+    old_contacts: crate::contact::history::OldContacts,
     permute: PermuteScratch,
 }
 
@@ -352,7 +365,7 @@ impl NeighborList {
         self.cell_start[0] = 0;
     }
 
-    /// Number of list entries (each pair counted twice).
+    /// Number of list entries (pairs, each listed once).
     pub fn entries(&self) -> usize {
         self.chunks.iter().map(|c| c.nbr.len()).sum()
     }
@@ -374,6 +387,32 @@ impl NeighborList {
             + (self.xs.capacity() + self.ys.capacity()) * 8
             + self.cls.capacity()
             + self.mobile_grid.heap_bytes()
+            + self.old_contacts.heap_bytes()
+    }
+
+    /// The largest [`ListChunk::reach`] of the current list.
+    pub fn reach(&self) -> usize {
+        self.chunks
+            .iter()
+            .map(|c| c.reach as usize)
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// The entry of pair (i, j) (array indices, either order) as (chunk, entry), if listed.
+    pub fn entry(&self, i: usize, j: usize) -> Option<(usize, usize)> {
+        let (a, b) = (i.min(j), i.max(j));
+        let c = a / CHUNK;
+        let chunk = self.chunks.get(c)?;
+        let k = a % CHUNK;
+        let mut range = *chunk.start.get(k)? as usize..*chunk.start.get(k + 1)? as usize;
+        range.find(|&e| chunk.nbr[e] as usize == b).map(|e| (c, e))
+    }
+
+    /// Tangential history ξ of pair (i, j) [m] (array indices, either order); `None` when the
+    /// pair is not listed.
+    pub fn history(&self, i: usize, j: usize) -> Option<f64> {
+        self.entry(i, j).map(|(c, e)| self.chunks[c].xi[e])
     }
 }
 

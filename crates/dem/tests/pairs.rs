@@ -1,0 +1,145 @@
+//! The pair pass (each pair once, both discs served, chunks of discs coloured by how far their
+//! entries reach) against brute force over all pairs, on columns where entries cross one and two
+//! chunk boundaries and the periodic seam; and the same bits on 1 and 2 threads.
+
+mod common;
+use common::*;
+use dem::*;
+
+/// A square lattice of `cols` × `rows` discs at spacing 0.99 D (each disc overlaps its four
+/// neighbours, across the periodic seam too), jittered, with random velocities, 3 D above the
+/// target so that only pairs touch.
+fn lattice(cols: usize, rows: usize, seed: u64) -> WorldSpec {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let a = 0.99 * D;
+    let mut pos = Vec::new();
+    let mut vel = Vec::new();
+    for r in 0..rows {
+        for c in 0..cols {
+            let j = 0.003 * D;
+            pos.push(Vec2::new(
+                (c as f64 + 0.5) * a + rng.random_range(-j..j),
+                3.0 * D + r as f64 * a + rng.random_range(-j..j),
+            ));
+            vel.push(Vec2::new(
+                rng.random_range(-2.0..2.0),
+                rng.random_range(-2.0..2.0),
+            ));
+        }
+    }
+    let width = cols as f64 * a;
+    spec(pos, vel, 0.8, 0.5, Lateral::Periodic { width })
+}
+
+/// Force x, force y and torque of each disc [N, N, N·m].
+type Loads = Vec<[f64; 3]>;
+/// Touching pairs (i < j) with their history ξ [m].
+type Contacts = Vec<(usize, usize, f64)>;
+
+/// Forces, torques and histories of every touching pair by brute force, from the fresh state
+/// (all histories zero): what the first force evaluation must give.
+fn brute(w: &World) -> (Loads, Contacts) {
+    let p = &w.particles;
+    let n = p.n_local;
+    let width = w.walls.lateral.period().unwrap();
+    let r = 0.5 * D;
+    let mut f = vec![[0.0; 3]; n];
+    let mut xis = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let dx = neighbor::min_image(p.x[j] - p.x[i], width);
+            let dy = p.y[j] - p.y[i];
+            let d = (dx * dx + dy * dy).sqrt();
+            if d >= D {
+                continue;
+            }
+            let nrm = Vec2::new(dx / d, dy / d);
+            let u = Vec2::new(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j]);
+            let spin = r * (p.omega[i] + p.omega[j]);
+            let mut xi = 0.0;
+            let (fc, ft) = w.pair.force(D - d, nrm, u, spin, w.dt, &mut xi);
+            f[i][0] += fc.x;
+            f[i][1] += fc.y;
+            f[i][2] += r * ft;
+            f[j][0] -= fc.x;
+            f[j][1] -= fc.y;
+            f[j][2] += r * ft;
+            xis.push((i, j, xi));
+        }
+    }
+    (f, xis)
+}
+
+fn check_against_brute_force(cols: usize, rows: usize, reach: usize) {
+    let mut w = World::new(lattice(cols, rows, 7)).unwrap();
+    Pipeline::new().prepare(&mut w).unwrap();
+    assert!(
+        w.neighbors.reach() >= reach,
+        "the case must reach {reach} chunks ahead: {}",
+        w.neighbors.reach()
+    );
+    let (f, xis) = brute(&w);
+    assert!(xis.len() > 3 * w.len() / 2, "{} contacts", xis.len());
+    assert_eq!(w.pair_contacts as usize, xis.len());
+    let p = &w.particles;
+    let scale = f
+        .iter()
+        .flat_map(|a| a.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, fi) in f.iter().enumerate() {
+        let got = [p.fx[i], p.fy[i], p.tq[i]];
+        for k in 0..3 {
+            // The same terms summed in another order.
+            assert!(
+                (got[k] - fi[k]).abs() <= 1e-13 * scale,
+                "disc {i} component {k}: {} vs {} (scale {scale:e})",
+                got[k],
+                fi[k]
+            );
+        }
+        assert!(!p.untouched[i], "disc {i} is touching");
+    }
+    // Each contact's history, once, bit for bit.
+    for &(i, j, xi) in &xis {
+        assert_eq!(w.neighbors.history(i, j), Some(xi), "pair {i}-{j}");
+    }
+}
+
+#[test]
+fn pair_forces_match_brute_force_with_entries_one_chunk_ahead() {
+    // Rows of 60 discs: a chunk of 1024 discs reaches into the next.
+    check_against_brute_force(60, 40, 1);
+}
+
+#[test]
+fn pair_forces_match_brute_force_with_entries_several_chunks_ahead() {
+    // Rows of 1500 discs, longer than a chunk: the row above lies two or more chunks ahead.
+    check_against_brute_force(1500, 3, 2);
+}
+
+#[test]
+fn pair_forces_are_the_same_bits_on_one_and_two_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut w = World::new(lattice(1500, 3, 9)).unwrap();
+            let mut pipe = Pipeline::new();
+            for _ in 0..200 {
+                pipe.step(&mut w).unwrap();
+            }
+            let p = &w.particles;
+            let bits: Vec<u64> = [&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.tq]
+                .iter()
+                .flat_map(|a| a.iter().map(|v| v.to_bits()))
+                .collect();
+            (bits, w.neighbors.builds)
+        })
+    };
+    let (a, builds) = run(1);
+    assert!(builds > 1, "{builds} rebuilds");
+    assert_eq!(a, run(2).0);
+}
