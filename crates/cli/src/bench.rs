@@ -185,11 +185,12 @@ pub fn bench(
     println!("stale by     {}", causes.join(", "));
     let per = |x: u64| x as f64 / k.steps.max(1) as f64;
     println!(
-        "per step     {:.0} discs integrated ({:.0} mobile), {:.0} list entries, {:.0} touching pairs (means)",
+        "per step     {:.0} discs integrated ({:.0} mobile), {:.0} list entries, {:.0} touching pairs, {:.2} colours of the pair pass (means)",
         per(k.disc_steps),
         per(k.mobile_steps),
         per(k.entry_steps),
-        per(k.contact_steps)
+        per(k.contact_steps),
+        per(k.colour_steps)
     );
     let t = run.timers();
     println!(

@@ -29,7 +29,8 @@ pub struct PairStat {
 
 /// Overwrite the force and torque of discs `0..n` with the sum of their pair contacts (discs
 /// from `n` on, a deferred tail, have no entries and keep their zero forces).
-/// `stats` receives one entry per chunk (resized as needed; no allocation once warm).
+/// `stats` receives one entry per chunk (resized as needed; no allocation once warm). Returns
+/// the number of colours (parallel passes) used.
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces(
     p: &mut Particles,
@@ -40,7 +41,7 @@ pub fn pair_forces(
     period: Option<f64>,
     dt: f64,
     stats: &mut Vec<PairStat>,
-) {
+) -> usize {
     let n = n.min(p.n_local);
     let nchunks = n.div_ceil(CHUNK).min(lists.len());
     stats.clear();
@@ -144,4 +145,5 @@ pub fn pair_forces(
                 *stat = st;
             });
     }
+    colours.min(nchunks)
 }

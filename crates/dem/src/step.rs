@@ -57,6 +57,8 @@ pub struct Counters {
     pub contact_steps: u64,
     /// Sum over steps of the discs mobile at the last rebuild.
     pub mobile_steps: u64,
+    /// Sum over force evaluations of the colours of the pair pass (its parallel passes).
+    pub colour_steps: u64,
     /// Rebuilds by what made the list stale, indexed by [`Stale`] (the first cause found).
     pub stale: [u64; Stale::COUNT],
 }
@@ -240,7 +242,7 @@ impl Pipeline {
         let period = w.walls.lateral.period();
         let t0 = self.tick();
         let active = w.active_end();
-        pair_forces(
+        let colours = pair_forces(
             &mut w.particles,
             active,
             &mut w.neighbors.chunks,
@@ -250,6 +252,7 @@ impl Pipeline {
             w.dt,
             &mut self.pair_stats,
         );
+        self.counters.colour_steps += colours as u64;
         let t1 = self.tick();
         self.timers.pairs += t1 - t0;
         let wf = w

@@ -6,9 +6,11 @@
 //! and a pair may end up under its other disc, so a pair's ξ is found again by the stable ids of
 //! its discs: before the new list is built, the previous list's contacts are gathered into a
 //! table that holds each contact under both its discs ([`OldContacts::gather`]); the new entry
-//! (i, j) then looks up disc i's row for the id of j. Entries whose ξ is zero (no contact, or a
-//! contact with no tangential displacement, which behaves identically) are not carried, so ended
-//! contacts are pruned at every rebuild.
+//! (i, j) then looks up disc i's row for the id of j. A rebuild that does not re-sort keeps every
+//! index, so a pair stays under the same disc and its entry is found in that disc's previous row
+//! by the partner's index ([`Row::direct`]), with no table. Entries whose ξ is zero (no contact,
+//! or a contact with no tangential displacement, which behaves identically) are not carried, so
+//! ended contacts are pruned at every rebuild.
 
 use crate::neighbor::{ListChunk, CHUNK};
 
@@ -26,19 +28,38 @@ pub struct OldContacts {
     pairs: Vec<(u32, u32, f64)>,
 }
 
-/// One disc's previous contacts.
+/// One disc's previous contacts: partners by key (stable id from [`OldContacts::of`], array
+/// index from [`Row::direct`]) and their ξ.
 #[derive(Clone, Copy, Debug)]
 pub struct Row<'a> {
-    id: &'a [u32],
+    key: &'a [u32],
     xi: &'a [f64],
 }
 
-impl Row<'_> {
-    /// The ξ of the previous contact with the disc of stable id `id_j` [m], or 0.
+impl<'a> Row<'a> {
+    /// The previous entries of disc `i` in `old` (a half list in the current array order, so
+    /// keyed by the partner's index), when the indices did not change.
     #[inline]
-    pub fn get(&self, id_j: u32) -> f64 {
-        for (k, &id) in self.id.iter().enumerate() {
-            if id == id_j {
+    pub fn direct(old: &'a [ListChunk], i: usize) -> Row<'a> {
+        let empty = Row { key: &[], xi: &[] };
+        let Some(chunk) = old.get(i / CHUNK) else {
+            return empty;
+        };
+        let k = i % CHUNK;
+        match (chunk.start.get(k), chunk.start.get(k + 1)) {
+            (Some(&a), Some(&b)) => Row {
+                key: &chunk.nbr[a as usize..b as usize],
+                xi: &chunk.xi[a as usize..b as usize],
+            },
+            _ => empty,
+        }
+    }
+
+    /// The ξ of the previous contact with the partner of key `key` [m], or 0.
+    #[inline]
+    pub fn get(&self, key: u32) -> f64 {
+        for (k, &id) in self.key.iter().enumerate() {
+            if id == key {
                 return self.xi[k];
             }
         }
@@ -95,10 +116,10 @@ impl OldContacts {
     pub fn of(&self, old_i: usize) -> Row<'_> {
         match (self.start.get(old_i), self.start.get(old_i + 1)) {
             (Some(&a), Some(&b)) => Row {
-                id: &self.id[a as usize..b as usize],
+                key: &self.id[a as usize..b as usize],
                 xi: &self.xi[a as usize..b as usize],
             },
-            _ => Row { id: &[], xi: &[] },
+            _ => Row { key: &[], xi: &[] },
         }
     }
 
@@ -125,7 +146,7 @@ mod tests {
         };
         let ids = [10, 11, 12];
         let mut t = OldContacts::default();
-        t.gather(&[chunk], &ids, 3);
+        t.gather(std::slice::from_ref(&chunk), &ids, 3);
         assert_eq!(t.of(0).get(12), 0.5);
         assert_eq!(t.of(2).get(10), 0.5);
         assert_eq!(t.of(1).get(12), -0.25);
@@ -133,6 +154,13 @@ mod tests {
         assert_eq!(t.of(0).get(11), 0.0);
         assert_eq!(t.of(1).get(10), 0.0);
         assert_eq!(t.of(3).get(10), 0.0);
+        // Indices unchanged: the old rows themselves, by index.
+        let old = [chunk];
+        assert_eq!(Row::direct(&old, 0).get(2), 0.5);
+        assert_eq!(Row::direct(&old, 0).get(1), 0.0);
+        assert_eq!(Row::direct(&old, 1).get(2), -0.25);
+        assert_eq!(Row::direct(&old, 2).get(0), 0.0);
+        assert_eq!(Row::direct(&old, 7).get(0), 0.0);
         // The first build: nothing carried.
         t.gather(&[], &ids, 3);
         assert_eq!(t.of(2).get(10), 0.0);

@@ -14,6 +14,7 @@
 //! mobile discs, for mobile partners. With no mobile disc this is exactly the one-class scan.
 
 use super::{min_image, Grid, ListChunk, NeighborList, CHUNK};
+use crate::contact::history;
 use crate::particles::Particles;
 use rayon::prelude::*;
 
@@ -161,9 +162,13 @@ impl NeighborList {
         let cell_start = &self.cell_start;
         // The previous contacts, under both their discs and by previous index. Without a
         // re-sort the indices did not change: old index = new index.
-        let old_ids = if sorted { &self.old_ids } else { &p.id };
-        self.old_contacts.gather(&self.spare, old_ids, n_all);
+        // After a re-sort, the previous contacts by stable id under both their discs; else each
+        // disc's previous row, by index (see `contact/history.rs`).
+        if sorted {
+            self.old_contacts.gather(&self.spare, &self.old_ids, n_all);
+        }
         let old_contacts = &self.old_contacts;
+        let old_list = &self.spare;
         let perm = sorted.then_some(&self.perm[..]);
         let old_index = |i: usize| perm.map_or(i, |p| p[i] as usize);
         let (x, y, id, frozen, mobile) = (&p.x, &p.y, &p.id, &p.frozen, &p.mobile);
@@ -211,7 +216,11 @@ impl NeighborList {
                     // The cell binned for this disc (indexed by its index at binning time).
                     let cell = cell_of[old_i] as usize;
                     let (cx, cy) = (cell % g.nx, cell / g.nx);
-                    let contacts = old_contacts.of(old_i);
+                    let contacts = if sorted {
+                        old_contacts.of(old_i)
+                    } else {
+                        history::Row::direct(old_list, i)
+                    };
                     // Candidates of slots a..b of `src` closer than sqrt(cut2) and of class at
                     // most `max_class`, in blocks of BLOCK: the distance test writes each
                     // candidate's slot and advances the count by the test's outcome (no branch to
@@ -246,7 +255,8 @@ impl NeighborList {
                                     continue;
                                 }
                                 chunk.nbr.push(j as u32);
-                                chunk.xi.push(contacts.get(id[j]));
+                                let key = if sorted { id[j] } else { j as u32 };
+                                chunk.xi.push(contacts.get(key));
                             }
                         }
                     };

@@ -24,7 +24,7 @@ use crate::particles::{Particles, PermuteScratch};
 
 /// Discs per chunk of the parallel loops. Fixed (never derived from the thread count), so the
 /// work decomposition and every reduction order are the same on any number of threads.
-pub const CHUNK: usize = 1024;
+pub const CHUNK: usize = 256;
 
 /// The particle store is re-sorted by cell at the first rebuild and every `SORT_EVERY`-th after
 /// it; the rebuilds between only bin (discs move less than a skin per rebuild, so the store stays
