@@ -6,7 +6,9 @@ mod common;
 use common::*;
 use dem::*;
 
-fn run(skin_d: f64, period: bool) -> (World, u64) {
+/// 300 discs in a box 20 D × 30 D with random velocities, all falling at 20 m/s onto the
+/// target, between walls or periodic; skins `skin_d` D (quiet) and 3 `skin_d` D (mobile).
+fn falling_box(skin_d: f64, period: bool) -> World {
     let (pos, vel) = random_box(300, 20.0 * D, 30.0 * D, 3.0, 11);
     // Everyone falls onto the target too, so wall histories are exercised.
     let vel: Vec<Vec2> = vel.into_iter().map(|v| v + Vec2::new(0.0, -20.0)).collect();
@@ -18,7 +20,11 @@ fn run(skin_d: f64, period: bool) -> (World, u64) {
     let mut s = spec(pos, vel, 0.8, 0.7, lateral);
     s.skin = skin_d * D;
     s.skin_mobile = 3.0 * skin_d * D;
-    let mut w = World::new(s).unwrap();
+    World::new(s).unwrap()
+}
+
+fn run(skin_d: f64, period: bool) -> (World, u64) {
+    let mut w = falling_box(skin_d, period);
     let mut pipe = Pipeline::new();
     let mut contacts = 0;
     for _ in 0..3000 {
@@ -60,14 +66,7 @@ fn histories(w: &World) -> std::collections::BTreeMap<(u32, u32), f64> {
 #[test]
 fn every_rebuild_carries_each_contact_history_exactly() {
     for period in [false, true] {
-        let (pos, vel) = random_box(300, 20.0 * D, 30.0 * D, 3.0, 11);
-        let vel: Vec<Vec2> = vel.into_iter().map(|v| v + Vec2::new(0.0, -20.0)).collect();
-        let lateral = if period {
-            Lateral::Periodic { width: 20.0 * D }
-        } else {
-            Lateral::Walls { width: 20.0 * D }
-        };
-        let mut w = World::new(spec(pos, vel, 0.8, 0.7, lateral)).unwrap();
+        let mut w = falling_box(0.4, period);
         let mut pipe = Pipeline::new();
         let motion = neighbor::Motion {
             reference: Vec2::ZERO,
