@@ -207,8 +207,9 @@ pub struct RunFile {
     /// disturbed sand exceeds this fraction of the free stream's relative speed (tuning only: any
     /// value gives the same contacts).
     pub mobile_speed: f64,
-    /// Every disc within this depth in D below the top of the disturbed sand is mobile (the
-    /// agitated sand behind the shock front; tuning only, like `mobile_speed`).
+    /// Every disc within this depth in D below the top of the disturbed sand near it (within
+    /// this distance across) is mobile (the agitated sand behind the shock front; tuning only,
+    /// like `mobile_speed`).
     pub mobile_depth: f64,
     /// Write `checkpoint.bin` every this much t̄ (default: every 5 minutes of wall time).
     #[serde(skip_serializing_if = "Option::is_none")]

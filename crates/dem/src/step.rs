@@ -219,7 +219,7 @@ impl Pipeline {
         let motion = crate::neighbor::Motion {
             reference,
             free: w.free_velocity,
-            agitated_above: top - w.neighbors.mobile_depth,
+            floor: w.target.y + w.disc.radius(),
         };
         w.neighbors
             .rebuild(&mut w.particles, period, w.frozen_above, limit, motion)?;

@@ -71,7 +71,7 @@ fn every_rebuild_carries_each_contact_history_exactly() {
         let motion = neighbor::Motion {
             reference: Vec2::ZERO,
             free: Vec2::new(0.0, -20.0),
-            agitated_above: f64::INFINITY,
+            floor: f64::INFINITY,
         };
         let (mut checked, mut sorts) = (0, 0);
         for k in 1..=3000 {

@@ -34,6 +34,9 @@ pub const SORT_EVERY: u64 = 16;
 /// Default [`NeighborList::mobile_depth`] in D. Tuned on case B1 and paper-a's first 6,000
 /// steps (0 / 3 / 6 / 10 D: B1 1354 / 1291 / 1130 / 1111 rebuilds, 107.0k / 107.0k / 107.1k /
 /// 108.7k list entries; paper-a 676 / – / 474 / – rebuilds, 219k / – / 220k / – entries).
+/// Measured from the top of the disturbed sand *near* each disc (within `mobile_depth` across)
+/// since the sixth session: paper-a's first 20,000 steps 1644 → 1522 rebuilds (those from the
+/// quiet box 1169 → 24) at 320.0k → 321.0k entries; B1 1118 → 1111.
 pub const MOBILE_DEPTH: f64 = 6.0;
 
 /// How the discs move at a rebuild, for telling mobile discs from quiet ones.
@@ -43,8 +46,11 @@ pub struct Motion {
     pub reference: Vec2,
     /// Velocity of the free stream [m/s].
     pub free: Vec2,
-    /// Every non-frozen disc above this height is mobile [m] (+∞: none).
-    pub agitated_above: f64,
+    /// Floor of the disturbed sand's top [m]: the target's contact plane (+∞: no disc is mobile
+    /// by its depth). Every non-frozen disc within [`NeighborList::mobile_depth`] below the top
+    /// of the disturbed sand near it (the highest disturbed disc within `mobile_depth` across,
+    /// or this floor) is mobile.
+    pub floor: f64,
 }
 
 /// Default [`NeighborList::mobile_speed`]: a disc is mobile at a rebuild when it moves relative
@@ -148,6 +154,9 @@ pub struct NeighborList {
     mobile_grid: build::MobileGrid,
     old_ids: Vec<u32>,
     old_contacts: crate::contact::history::OldContacts,
+    /// Per cell column: top of the disturbed sand, and the height above which discs are mobile.
+    col_top: Vec<f64>,
+    col_above: Vec<f64>,
     permute: PermuteScratch,
 }
 
@@ -203,7 +212,8 @@ impl NeighborList {
     /// Untouched discs above `frozen_above` [m] are frozen: they get no entries and appear in no
     /// one's entries. The other discs are mobile when their velocity differs from the
     /// reference by more than [`NeighborList::mobile_speed`] times |free − reference|, or when
-    /// they lie above `motion.agitated_above`, else quiet (see `build.rs`).
+    /// they lie within [`NeighborList::mobile_depth`] below the local top of the disturbed sand
+    /// (see [`Motion::floor`]), else quiet (see `build.rs`).
     /// Only discs `0..limit` are looked at, binned and (at a re-sort, see
     /// [`NeighborList::sorts_next`]) permuted; the rest (the tail, see `tail.rs`) must be frozen
     /// already and stays so, in place.
@@ -227,6 +237,7 @@ impl NeighborList {
         // exactly those of a rebuild that looks at all discs.
         self.grid = self.make_grid(p, n_all, period)?;
         self.bin(p, n);
+        self.agitated_above(p, n, motion.floor);
         if sorted {
             self.old_ids.clear();
             self.old_ids.extend_from_slice(&p.id);
@@ -239,14 +250,14 @@ impl NeighborList {
         let thr = self.mobile_speed * (motion.free - reference).norm();
         let longer = skin_m > self.skin;
         let thr2 = if longer { thr * thr } else { f64::INFINITY };
-        let above = if longer {
-            motion.agitated_above
-        } else {
-            f64::INFINITY
-        };
+        if !longer {
+            self.col_above.fill(f64::INFINITY);
+        }
+        let g = self.grid;
         for i in 0..n {
             let f = p.untouched[i] && p.y[i] > frozen_above;
             let (dvx, dvy) = (p.vx[i] - reference.x, p.vy[i] - reference.y);
+            let above = self.col_above[g.cell_xy(p.x[i], p.y[i]).0];
             p.frozen[i] = f;
             p.mobile[i] = !f && (dvx * dvx + dvy * dvy > thr2 || p.y[i] > above);
             frozen += f as usize;
@@ -258,6 +269,38 @@ impl NeighborList {
         p.y_ref[..n].copy_from_slice(&p.y[..n]);
         self.builds += 1;
         Ok(())
+    }
+
+    /// Per cell column of the grid, the height above which every non-frozen disc is mobile by
+    /// its depth: the top of the disturbed discs (of `0..n`) in the columns within
+    /// `mobile_depth` across (wrapped when periodic), or `floor`, less `mobile_depth`. Local,
+    /// so that a rough front across a wide column does not leave its low parts quiet.
+    fn agitated_above(&mut self, p: &Particles, n: usize, floor: f64) {
+        let g = self.grid;
+        self.col_top.clear();
+        self.col_top.resize(g.nx, floor);
+        for i in 0..n {
+            if !p.untouched[i] {
+                let cx = g.cell_xy(p.x[i], p.y[i]).0;
+                self.col_top[cx] = self.col_top[cx].max(p.y[i]);
+            }
+        }
+        let k = ((self.mobile_depth / g.cw).ceil() as usize).min(g.nx);
+        self.col_above.clear();
+        for c in 0..g.nx {
+            let mut top = floor;
+            for d in c as i64 - k as i64..=(c + k) as i64 {
+                let d = if g.period.is_some() {
+                    d.rem_euclid(g.nx as i64)
+                } else if d < 0 || d >= g.nx as i64 {
+                    continue;
+                } else {
+                    d
+                };
+                top = top.max(self.col_top[d as usize]);
+            }
+            self.col_above.push(top - self.mobile_depth);
+        }
     }
 
     /// Whether the next rebuild re-sorts the store by cell (the first and every
@@ -388,6 +431,7 @@ impl NeighborList {
             + self.cls.capacity()
             + self.mobile_grid.heap_bytes()
             + self.old_contacts.heap_bytes()
+            + (self.col_top.capacity() + self.col_above.capacity()) * 8
     }
 
     /// The largest [`ListChunk::reach`] of the current list.
