@@ -234,10 +234,12 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
             && nbr.iter().all(|&j| (j as usize) < n)
             && xi.iter().all(|v| v.is_finite())
             && (0..len).all(|k| {
-                let i = (c * CHUNK + k) as u32;
-                nbr[start[k] as usize..start[k + 1] as usize]
-                    .iter()
-                    .all(|&j| j > i)
+                // Each pair once, under its lower index; frozen discs (the tail among them,
+                // which the pair pass does not cover) in no pair.
+                let i = c * CHUNK + k;
+                let row = &nbr[start[k] as usize..start[k + 1] as usize];
+                (row.is_empty() || !frozen[i])
+                    && row.iter().all(|&j| j as usize > i && !frozen[j as usize])
             });
         if !ok {
             return Err(bad(format!("damaged neighbour list in chunk {c}")));

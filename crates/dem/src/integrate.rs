@@ -68,22 +68,18 @@ fn diagonal(b: &[f64; 4]) -> f64 {
     ((b - a) * (b - a) + (d - c) * (d - c)).sqrt()
 }
 
+/// Box `b` widened to hold `d` = [x_lo, x_hi, y_lo, y_hi], by plain comparisons (no branch, no
+/// NaN handling).
 #[inline(always)]
-fn lesser(a: f64, b: f64) -> f64 {
-    if b < a {
-        b
-    } else {
-        a
-    }
-}
-
-#[inline(always)]
-fn greater(a: f64, b: f64) -> f64 {
-    if b > a {
-        b
-    } else {
-        a
-    }
+fn widen(b: [f64; 4], d: [f64; 4]) -> [f64; 4] {
+    let lesser = |a: f64, c: f64| if c < a { c } else { a };
+    let greater = |a: f64, c: f64| if c > a { c } else { a };
+    [
+        lesser(b[0], d[0]),
+        greater(b[1], d[1]),
+        lesser(b[2], d[2]),
+        greater(b[3], d[3]),
+    ]
 }
 
 fn union(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
@@ -181,28 +177,13 @@ pub fn kick_drift(
                 let e2 = ex * ex + ey * ey;
                 frontier |=
                     !fz[k] & (e2 > fr.tol2) & ((clearance <= 0.0) | (e2 >= clearance * clearance));
-                let (lx, hx, ly, hy) = if fz[k] {
-                    (inf, ninf, inf, ninf)
+                let d = if fz[k] {
+                    [inf, ninf, inf, ninf]
                 } else {
-                    (dx, dx, dy, dy)
+                    [dx, dx, dy, dy]
                 };
-                all = [
-                    lesser(all[0], lx),
-                    greater(all[1], hx),
-                    lesser(all[2], ly),
-                    greater(all[3], hy),
-                ];
-                let (lx, hx, ly, hy) = if mb[k] {
-                    (inf, ninf, inf, ninf)
-                } else {
-                    (lx, hx, ly, hy)
-                };
-                quiet = [
-                    lesser(quiet[0], lx),
-                    greater(quiet[1], hx),
-                    lesser(quiet[2], ly),
-                    greater(quiet[3], hy),
-                ];
+                all = widen(all, d);
+                quiet = widen(quiet, if mb[k] { [inf, ninf, inf, ninf] } else { d });
             }
             st.disp_box = all;
             st.quiet_box = quiet;

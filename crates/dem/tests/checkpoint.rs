@@ -115,4 +115,19 @@ fn states_with_impossible_values_are_refused() {
         },
         "damaged neighbour list",
     );
+    // A frozen disc (the deferred tail is frozen) with no entries of its own, listed as someone's
+    // neighbour.
+    refused(
+        &|w| {
+            let c = &w.neighbors.chunks[0];
+            let j = c
+                .nbr
+                .iter()
+                .map(|&j| j as usize)
+                .find(|&j| j + 1 < c.start.len() && c.start[j + 1] == c.start[j])
+                .expect("a listed disc with no entries of its own");
+            w.particles.frozen[j] = true;
+        },
+        "damaged neighbour list",
+    );
 }

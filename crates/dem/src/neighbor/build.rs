@@ -2,16 +2,17 @@
 //!
 //! Discs come in three classes, fixed at the rebuild (see [`super::NeighborList::rebuild`]):
 //! - *frozen* (free flight above the frontier): no entries, in no one's entries;
-//! - *mobile* (moving faster than a fraction of the free stream relative to the target: the
-//!   free stream below the frontier and the shock): listed with every non-frozen disc within
-//!   D + s_m (the mobile skin);
+//! - *mobile* (moving relative to the disturbed sand faster than a fraction of the free stream,
+//!   or just below the local top of the disturbed sand: the free stream below the frontier and
+//!   the shock): listed with every non-frozen disc within D + s_m (the mobile skin);
 //! - *quiet* (the rest, mostly the compacted sand): listed with quiet discs within D + s.
 //!
 //! So pair (i, j) is listed iff its distance is below D + s_m when either disc is mobile and
 //! below D + s when both are quiet: the same rule seen from i and from j, so keeping only the
-//! partners j > i of each disc lists every such pair exactly once (a half list). Mobile discs scan ±2 cells (a cell is at least D + s, and s_m ≤ D + 2s);
-//! quiet discs scan ±1 cell for quiet partners and ±2 cells of a second grid that holds only the
-//! mobile discs, for mobile partners. With no mobile disc this is exactly the one-class scan.
+//! partners j > i of each disc lists every such pair exactly once (a half list). Mobile discs
+//! scan ±2 cells (a cell is at least D + s, and s_m ≤ D + 2s); quiet discs scan ±1 cell for
+//! quiet partners and ±2 cells of a second grid that holds only the mobile discs, for mobile
+//! partners. With no mobile disc this is exactly the one-class scan.
 
 use super::{min_image, Grid, ListChunk, NeighborList, CHUNK};
 use crate::contact::history;
@@ -160,8 +161,6 @@ impl NeighborList {
         let cutm = self.diameter + skin_m;
         let cutm2 = cutm * cutm;
         let cell_start = &self.cell_start;
-        // The previous contacts, under both their discs and by previous index. Without a
-        // re-sort the indices did not change: old index = new index.
         // After a re-sort, the previous contacts by stable id under both their discs; else each
         // disc's previous row, by index (see `contact/history.rs`).
         if sorted {

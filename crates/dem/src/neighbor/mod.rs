@@ -237,7 +237,10 @@ impl NeighborList {
         // exactly those of a rebuild that looks at all discs.
         self.grid = self.make_grid(p, n_all, period)?;
         self.bin(p, n);
-        self.agitated_above(p, n, motion.floor);
+        let skin_m = self.mobile_skin(period);
+        let longer = skin_m > self.skin;
+        // Only with the longer skin can a disc be mobile.
+        self.agitated_above(p, n, if longer { motion.floor } else { f64::INFINITY });
         if sorted {
             self.old_ids.clear();
             self.old_ids.extend_from_slice(&p.id);
@@ -245,19 +248,16 @@ impl NeighborList {
             p.permute(&self.perm, &mut self.permute);
         }
         let mut frozen = n_all - n;
-        let skin_m = self.mobile_skin(period);
         let reference = motion.reference;
         let thr = self.mobile_speed * (motion.free - reference).norm();
-        let longer = skin_m > self.skin;
         let thr2 = if longer { thr * thr } else { f64::INFINITY };
-        if !longer {
-            self.col_above.fill(f64::INFINITY);
-        }
-        let g = self.grid;
+        let nx = self.grid.nx;
         for i in 0..n {
             let f = p.untouched[i] && p.y[i] > frozen_above;
             let (dvx, dvy) = (p.vx[i] - reference.x, p.vy[i] - reference.y);
-            let above = self.col_above[g.cell_xy(p.x[i], p.y[i]).0];
+            // The cell binned for this disc (`cell_of` is indexed by the index at binning).
+            let old_i = if sorted { self.perm[i] as usize } else { i };
+            let above = self.col_above[self.cell_of[old_i] as usize % nx];
             p.frozen[i] = f;
             p.mobile[i] = !f && (dvx * dvx + dvy * dvy > thr2 || p.y[i] > above);
             frozen += f as usize;
@@ -274,14 +274,15 @@ impl NeighborList {
     /// Per cell column of the grid, the height above which every non-frozen disc is mobile by
     /// its depth: the top of the disturbed discs (of `0..n`) in the columns within
     /// `mobile_depth` across (wrapped when periodic), or `floor`, less `mobile_depth`. Local,
-    /// so that a rough front across a wide column does not leave its low parts quiet.
+    /// so that a rough front across a wide column does not leave its low parts quiet. Called
+    /// after `bin`, before any re-sort.
     fn agitated_above(&mut self, p: &Particles, n: usize, floor: f64) {
         let g = self.grid;
         self.col_top.clear();
         self.col_top.resize(g.nx, floor);
         for i in 0..n {
             if !p.untouched[i] {
-                let cx = g.cell_xy(p.x[i], p.y[i]).0;
+                let cx = self.cell_of[i] as usize % g.nx;
                 self.col_top[cx] = self.col_top[cx].max(p.y[i]);
             }
         }
@@ -351,26 +352,17 @@ impl NeighborList {
                     3.0 * c / self.diameter
                 )));
             }
-            Ok(Grid {
-                x0: 0.0,
-                y0: ymin,
-                cw: w / nx as f64,
-                ch: span_y / ny as f64,
-                nx,
-                ny,
-                period,
-            })
-        } else {
-            Ok(Grid {
-                x0: xmin,
-                y0: ymin,
-                cw: span_x / nx as f64,
-                ch: span_y / ny as f64,
-                nx,
-                ny,
-                period,
-            })
         }
+        // Periodic: span_x is the period (at least 3 cells, so above the cutoff), from x1 = 0.
+        Ok(Grid {
+            x0: if period.is_some() { 0.0 } else { xmin },
+            y0: ymin,
+            cw: span_x / nx as f64,
+            ch: span_y / ny as f64,
+            nx,
+            ny,
+            period,
+        })
     }
 
     /// Counting sort by cell (stable, so deterministic): `perm` lists the discs in cell order,
