@@ -145,14 +145,18 @@ pub fn kick_drift(
         .enumerate()
         .map(|(c, ((((x, y), vx), vy), om))| {
             let lo = c * CHUNK;
-            let (fx, fy, tq) = (
-                &fx[lo..lo + x.len()],
-                &fy[lo..lo + x.len()],
-                &tq[lo..lo + x.len()],
+            // Every slice of one length, so that no access in the loop needs a bounds check.
+            let len = x.len();
+            let (y, vx, vy, om) = (
+                &mut y[..len],
+                &mut vx[..len],
+                &mut vy[..len],
+                &mut om[..len],
             );
-            let (xr, yr) = (&x_ref[lo..lo + x.len()], &y_ref[lo..lo + x.len()]);
-            let fz = &frozen[lo..lo + x.len()];
-            let mb = &mobile[lo..lo + x.len()];
+            let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
+            let (xr, yr) = (&x_ref[lo..lo + len], &y_ref[lo..lo + len]);
+            let fz = &frozen[lo..lo + len];
+            let mb = &mobile[lo..lo + len];
             let mut st = DriftStat::default();
             // Without a branch per disc: frozen discs widen no box (±∞ instead of their
             // displacement), mobile ones not the quiet box; min and max as plain comparisons (a
@@ -227,11 +231,14 @@ pub fn kick(p: &mut Particles, n: usize, half_dt_m: f64, half_dt_i: f64) {
         .zip(omega[..n].par_chunks_mut(CHUNK))
         .enumerate()
         .for_each(|(c, ((vx, vy), om))| {
-            let lo = c * CHUNK;
-            for k in 0..vx.len() {
-                vx[k] += half_dt_m * fx[lo + k];
-                vy[k] += half_dt_m * fy[lo + k];
-                om[k] += half_dt_i * tq[lo + k];
+            let (lo, len) = (c * CHUNK, vx.len());
+            // Every slice of one length: no bounds check in the loop, which vectorises.
+            let (vy, om) = (&mut vy[..len], &mut om[..len]);
+            let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
+            for k in 0..len {
+                vx[k] += half_dt_m * fx[k];
+                vy[k] += half_dt_m * fy[k];
+                om[k] += half_dt_i * tq[k];
             }
         });
 }

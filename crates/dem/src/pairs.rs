@@ -64,7 +64,9 @@ pub fn pair_forces(
         untouched,
         ..
     } = p;
-    let (x, y, vx, vy, omega) = (&x[..], &y[..], &vx[..], &vy[..], &omega[..]);
+    // All of one length, so that one bounds check on a partner's index serves the five loads.
+    let np = x.len();
+    let (x, y, vx, vy, omega) = (&x[..], &y[..np], &vx[..np], &vy[..np], &omega[..np]);
     let radius = 0.5 * diameter;
     let d2 = diameter * diameter;
     for colour in 0..colours.min(nchunks) {
@@ -81,6 +83,9 @@ pub fn pair_forces(
             .enumerate()
             .for_each(|(g, (((((list, fx), fy), tq), untouched), stat))| {
                 let base = lo + g * span;
+                // Likewise for the four slices the partner's share goes to.
+                let len = fx.len();
+                let (fy, tq, untouched) = (&mut fy[..len], &mut tq[..len], &mut untouched[..len]);
                 if colour == 0 {
                     // No chunk has written to this group yet, and none of a later colour will
                     // before this chunk's turn: clear it.

@@ -1,0 +1,138 @@
+//! Time the pair pass alone on a jittered periodic lattice at spacing 0.99 D (every disc
+//! touches its four neighbours, and the list holds the diagonals within the skin too), one
+//! thread: ns per list entry of the pair pass and ns per disc of a rebuild. Usage: cargo run --release -p sandslug-dem --example pair_kernel
+use dem::*;
+use rand::{RngExt, SeedableRng};
+use std::time::Instant;
+
+const D: f64 = 2e-4;
+const KN: f64 = 7.3e6;
+
+fn main() {
+    let (cols, rows) = (100, 100);
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+    let a = 0.99 * D;
+    let (mut pos, mut vel) = (Vec::new(), Vec::new());
+    for r in 0..rows {
+        for c in 0..cols {
+            let j = 0.003 * D;
+            pos.push(Vec2::new(
+                (c as f64 + 0.5) * a + rng.random_range(-j..j),
+                3.0 * D + r as f64 * a + rng.random_range(-j..j),
+            ));
+            vel.push(Vec2::new(
+                rng.random_range(-2.0..2.0),
+                rng.random_range(-2.0..2.0),
+            ));
+        }
+    }
+    let disc = Disc {
+        diameter: D,
+        thickness: 1e-3,
+        density: 2700.0,
+    };
+    let s = Surface {
+        restitution: 0.8,
+        friction: 0.5,
+    };
+    let pair = ContactModel::new(ContactSpec {
+        kn: KN,
+        ks: KN * 2.0 / 7.0,
+        restitution: 0.8,
+        friction: 0.5,
+        m_eff: disc.mass() / 2.0,
+    })
+    .unwrap();
+    let spec = WorldSpec {
+        disc,
+        kn: KN,
+        ks: KN * 2.0 / 7.0,
+        pair: s,
+        target: s,
+        side: s,
+        lateral: Lateral::Periodic {
+            width: cols as f64 * a,
+        },
+        target_kind: TargetKind::Fixed,
+        dt: pair.collision_time() / 10.0,
+        skin: 0.4 * D,
+        skin_mobile: 1.2 * D,
+        positions: pos,
+        velocities: vel,
+        max_overlap_fraction: 0.2,
+    };
+    let mut w = World::new(spec).unwrap();
+    Pipeline::new().prepare(&mut w).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(std::env::args().nth(1).map_or(1, |a| a.parse().unwrap()))
+        .build()
+        .unwrap();
+    let entries = w.neighbors.entries();
+    let n = w.len();
+    let mut stats = Vec::new();
+    let period = w.walls.lateral.period();
+    pool.install(|| {
+        let mut times = Vec::new();
+        for _ in 0..15 {
+            let reps = 400;
+            let t = Instant::now();
+            for _ in 0..reps {
+                pairs::pair_forces(
+                    &mut w.particles,
+                    n,
+                    &mut w.neighbors.chunks,
+                    &w.pair,
+                    D,
+                    period,
+                    w.dt,
+                    &mut stats,
+                );
+            }
+            let ns = t.elapsed().as_secs_f64() / (reps * entries) as f64 * 1e9;
+            times.push(ns);
+        }
+        times.sort_by(f64::total_cmp);
+        let touching: u64 = stats.iter().map(|s| s.contacts).sum();
+        println!(
+            "pairs: min {:.2}, median {:.2} ns per entry ({entries} entries, {touching} touching, {n} discs)",
+            times[0], times[7]
+        );
+        // The two integration passes of a step (kick and drift, then kick), ns per disc.
+        let fr = integrate::Frontier {
+            y_star: f64::INFINITY,
+            shift: (0.0, 0.0),
+            reach: D,
+            tol2: 0.0,
+        };
+        let mut times = Vec::new();
+        for _ in 0..15 {
+            let reps = 400;
+            let t = Instant::now();
+            for _ in 0..reps {
+                integrate::kick_drift(&mut w.particles, n, 1e-12, 1e-12, 1e-12, fr);
+                integrate::kick(&mut w.particles, n, 1e-12, 1e-12);
+            }
+            times.push(t.elapsed().as_secs_f64() / (reps * n) as f64 * 1e9);
+        }
+        times.sort_by(f64::total_cmp);
+        println!("integrate: min {:.2}, median {:.2} ns per disc", times[0], times[7]);
+        // A rebuild and a force pass (Pipeline::prepare), less the force pass: the rebuild.
+        let pair_ns = times[0] * entries as f64;
+        let mut pipe = Pipeline::new();
+        let mut times = Vec::new();
+        for _ in 0..15 {
+            let reps = 32;
+            let t = Instant::now();
+            for _ in 0..reps {
+                pipe.prepare(&mut w).unwrap();
+            }
+            times.push(t.elapsed().as_secs_f64() / reps as f64 * 1e9 - pair_ns);
+        }
+        times.sort_by(f64::total_cmp);
+        println!(
+            "rebuild: min {:.1}, median {:.1} ns per disc",
+            times[0] / n as f64,
+            times[7] / n as f64
+        );
+    });
+}
