@@ -1,6 +1,10 @@
-//! Time the pair pass alone on a jittered periodic lattice at spacing 0.99 D (every disc
-//! touches its four neighbours, and the list holds the diagonals within the skin too), one
-//! thread: ns per list entry of the pair pass and ns per disc of a rebuild. Usage: cargo run --release -p sandslug-dem --example pair_kernel
+//! The engine's three kernels alone, on a jittered periodic lattice of 100 × 100 discs at
+//! spacing 0.99 D (each disc touches its four neighbours; the list also holds the diagonals,
+//! within the skin): the pair pass in ns per list entry, the two integration passes of a step in
+//! ns per disc, and a rebuild (with its force pass subtracted) in ns per disc; min and median of
+//! 15 rounds each. The state is fixed, so two builds compare without the noise of a whole run.
+//!
+//! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS]` (default 1).
 use dem::*;
 use rand::{RngExt, SeedableRng};
 use std::time::Instant;
@@ -9,6 +13,14 @@ const D: f64 = 2e-4;
 const KN: f64 = 7.3e6;
 
 fn main() {
+    let threads = match std::env::args().nth(1).map(|a| a.parse::<usize>()) {
+        None => 1,
+        Some(Ok(t)) if t > 0 => t,
+        _ => {
+            eprintln!("usage: pair_kernel [THREADS], THREADS a positive whole number");
+            std::process::exit(2);
+        }
+    };
     let (cols, rows) = (100, 100);
     let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
     let a = 0.99 * D;
@@ -64,7 +76,7 @@ fn main() {
     let mut w = World::new(spec).unwrap();
     Pipeline::new().prepare(&mut w).unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(std::env::args().nth(1).map_or(1, |a| a.parse().unwrap()))
+        .num_threads(threads)
         .build()
         .unwrap();
     let entries = w.neighbors.entries();
