@@ -1,13 +1,10 @@
 //! Energy drift of an elastic frictionless random box against the time step.
+#[path = "../tests/common/mod.rs"]
+mod common;
 use dem::*;
 use rand::{RngExt, SeedableRng};
 fn main() {
-    let d = 2e-4;
-    let disc = Disc {
-        diameter: d,
-        thickness: 1e-3,
-        density: 2700.0,
-    };
+    let d = common::D;
     let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
     let (wd, h) = (20.0 * d, 20.0 * d);
     let mut pos: Vec<Vec2> = vec![];
@@ -24,34 +21,14 @@ fn main() {
         .map(|_| Vec2::new(rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0)))
         .collect();
     for frac in [0.01, 0.005] {
-        let s = Surface {
-            restitution: 1.0,
-            friction: 0.0,
-        };
-        let pair = ContactModel::new(ContactSpec {
-            kn: 7.3e6,
-            ks: 0.0,
-            restitution: 1.0,
-            friction: 0.0,
-            m_eff: disc.mass() / 2.0,
-        })
-        .unwrap();
-        let spec = WorldSpec {
-            disc,
-            kn: 7.3e6,
-            ks: 7.3e6 * 2.0 / 7.0,
-            pair: s,
-            target: s,
-            side: s,
-            lateral: Lateral::Walls { width: wd },
-            target_kind: TargetKind::Fixed,
-            dt: pair.collision_time() * frac,
-            skin: 0.4 * d,
-            skin_mobile: 1.2 * d,
-            positions: pos.clone(),
-            velocities: vel.clone(),
-            max_overlap_fraction: 0.2,
-        };
+        let mut spec = common::spec(
+            pos.clone(),
+            vel.clone(),
+            1.0,
+            0.0,
+            Lateral::Walls { width: wd },
+        );
+        spec.dt = common::collision_time(1.0) * frac;
         let mut w = World::new(spec).unwrap();
         let mut p = Pipeline::new();
         p.prepare(&mut w).unwrap();

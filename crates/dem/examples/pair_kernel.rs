@@ -5,12 +5,11 @@
 //! 15 rounds each. The state is fixed, so two builds compare without the noise of a whole run.
 //!
 //! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS]` (default 1).
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::D;
 use dem::*;
-use rand::{RngExt, SeedableRng};
 use std::time::Instant;
-
-const D: f64 = 2e-4;
-const KN: f64 = 7.3e6;
 
 fn main() {
     let threads = match std::env::args().nth(1).map(|a| a.parse::<usize>()) {
@@ -21,58 +20,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let (cols, rows) = (100, 100);
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
-    let a = 0.99 * D;
-    let (mut pos, mut vel) = (Vec::new(), Vec::new());
-    for r in 0..rows {
-        for c in 0..cols {
-            let j = 0.003 * D;
-            pos.push(Vec2::new(
-                (c as f64 + 0.5) * a + rng.random_range(-j..j),
-                3.0 * D + r as f64 * a + rng.random_range(-j..j),
-            ));
-            vel.push(Vec2::new(
-                rng.random_range(-2.0..2.0),
-                rng.random_range(-2.0..2.0),
-            ));
-        }
-    }
-    let disc = Disc {
-        diameter: D,
-        thickness: 1e-3,
-        density: 2700.0,
-    };
-    let s = Surface {
-        restitution: 0.8,
-        friction: 0.5,
-    };
-    let pair = ContactModel::new(ContactSpec {
-        kn: KN,
-        ks: KN * 2.0 / 7.0,
-        restitution: 0.8,
-        friction: 0.5,
-        m_eff: disc.mass() / 2.0,
-    })
-    .unwrap();
-    let spec = WorldSpec {
-        disc,
-        kn: KN,
-        ks: KN * 2.0 / 7.0,
-        pair: s,
-        target: s,
-        side: s,
-        lateral: Lateral::Periodic {
-            width: cols as f64 * a,
-        },
-        target_kind: TargetKind::Fixed,
-        dt: pair.collision_time() / 10.0,
-        skin: 0.4 * D,
-        skin_mobile: 1.2 * D,
-        positions: pos,
-        velocities: vel,
-        max_overlap_fraction: 0.2,
-    };
+    let spec = common::lattice(100, 100, 3);
     let mut w = World::new(spec).unwrap();
     Pipeline::new().prepare(&mut w).unwrap();
     let pool = rayon::ThreadPoolBuilder::new()

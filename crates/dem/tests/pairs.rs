@@ -6,32 +6,6 @@ mod common;
 use common::*;
 use dem::*;
 
-/// A square lattice of `cols` × `rows` discs at spacing 0.99 D (each disc overlaps its four
-/// neighbours, across the periodic seam too), jittered, with random velocities, 3 D above the
-/// target so that only pairs touch.
-fn lattice(cols: usize, rows: usize, seed: u64) -> WorldSpec {
-    use rand::{RngExt, SeedableRng};
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-    let a = 0.99 * D;
-    let mut pos = Vec::new();
-    let mut vel = Vec::new();
-    for r in 0..rows {
-        for c in 0..cols {
-            let j = 0.003 * D;
-            pos.push(Vec2::new(
-                (c as f64 + 0.5) * a + rng.random_range(-j..j),
-                3.0 * D + r as f64 * a + rng.random_range(-j..j),
-            ));
-            vel.push(Vec2::new(
-                rng.random_range(-2.0..2.0),
-                rng.random_range(-2.0..2.0),
-            ));
-        }
-    }
-    let width = cols as f64 * a;
-    spec(pos, vel, 0.8, 0.5, Lateral::Periodic { width })
-}
-
 /// Force x, force y and torque of each disc [N, N, N·m].
 type Loads = Vec<[f64; 3]>;
 /// Touching pairs (i < j) with their history ξ [m].
