@@ -3,6 +3,8 @@
 //! within the skin): the pair pass in ns per list entry, the two integration passes of a step in
 //! ns per disc, and a rebuild (with its force pass subtracted) in ns per disc; min and median of
 //! 15 rounds each. The state is fixed, so two builds compare without the noise of a whole run.
+//! (The pair passes repeat without a drift, so the touching pairs' histories grow and they all
+//! slide: the Coulomb cap's branch is always taken here, unlike in a run.)
 //!
 //! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS]` (default 1).
 #[path = "../tests/common/mod.rs"]
@@ -52,6 +54,8 @@ fn main() {
             times.push(ns);
         }
         times.sort_by(f64::total_cmp);
+        // The quickest pair pass, subtracted from each rebuild-and-force pass below [ns].
+        let pair_ns = times[0] * entries as f64;
         let touching: u64 = stats.iter().map(|s| s.contacts).sum();
         println!(
             "pairs: min {:.2}, median {:.2} ns per entry ({entries} entries, {touching} touching, {n} discs)",
@@ -77,7 +81,6 @@ fn main() {
         times.sort_by(f64::total_cmp);
         println!("integrate: min {:.2}, median {:.2} ns per disc", times[0], times[7]);
         // A rebuild and a force pass (Pipeline::prepare), less the force pass: the rebuild.
-        let pair_ns = times[0] * entries as f64;
         let mut pipe = Pipeline::new();
         let mut times = Vec::new();
         for _ in 0..15 {

@@ -278,6 +278,12 @@ impl NeighborList {
     /// after `bin`, before any re-sort.
     fn agitated_above(&mut self, p: &Particles, n: usize, floor: f64) {
         let g = self.grid;
+        self.col_above.clear();
+        if floor == f64::INFINITY {
+            // No disc can be mobile by its depth (one skin, or a test without a target).
+            self.col_above.resize(g.nx, f64::INFINITY);
+            return;
+        }
         self.col_top.clear();
         self.col_top.resize(g.nx, floor);
         for i in 0..n {
@@ -287,7 +293,6 @@ impl NeighborList {
             }
         }
         let k = ((self.mobile_depth / g.cw).ceil() as usize).min(g.nx);
-        self.col_above.clear();
         for c in 0..g.nx {
             let mut top = floor;
             for d in c as i64 - k as i64..=(c + k) as i64 {
