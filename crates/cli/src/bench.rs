@@ -166,7 +166,13 @@ pub fn bench(
         "ns/p-step    {:.2}",
         secs * 1e9 / (n as f64 * steps as f64).max(1.0)
     );
-    println!("rebuilds     {}", run.world.neighbors.builds);
+    let nb = &run.world.neighbors;
+    println!(
+        "rebuilds     {} ({} partial; {:.0} discs' rows rebuilt per rebuild, mean)",
+        nb.builds,
+        nb.partial_builds,
+        nb.rebuilt_rows as f64 / nb.builds.max(1) as f64
+    );
     let nb = &run.world.neighbors;
     println!(
         "at the end   {} frozen, {} list entries ({:.2} per listed disc), {} touching pairs",

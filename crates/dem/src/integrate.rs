@@ -13,6 +13,8 @@ pub struct DriftStat {
     pub disp_box: [f64; 4],
     /// The same box over the quiet discs only (neither frozen nor mobile) [m].
     pub quiet_box: [f64; 4],
+    /// The largest squared displacement of a quiet disc [m²] (0 when none).
+    pub quiet_d2: f64,
     /// Index of the first disc with a non-finite position or velocity, if any.
     pub non_finite: Option<usize>,
     /// A non-frozen disc has strayed from free flight far enough to reach a frozen one.
@@ -31,6 +33,7 @@ impl Default for DriftStat {
         DriftStat {
             disp_box: EMPTY_BOX,
             quiet_box: EMPTY_BOX,
+            quiet_d2: 0.0,
             non_finite: None,
             frontier: false,
         }
@@ -54,9 +57,11 @@ impl DriftStat {
         diagonal(&self.disp_box)
     }
 
-    /// The same bound over pairs of quiet discs [m].
+    /// The same bound over pairs of quiet discs [m]: the smaller of the box's diagonal and
+    /// twice the largest displacement (|d_i − d_j| ≤ |d_i| + |d_j|; the tighter of the two when
+    /// a few discs of a still bed move in different directions).
     pub fn spread_quiet(&self) -> f64 {
-        diagonal(&self.quiet_box)
+        diagonal(&self.quiet_box).min(2.0 * self.quiet_d2.sqrt())
     }
 }
 
@@ -161,7 +166,7 @@ pub fn kick_drift(
             // Without a branch per disc: frozen discs widen no box (±∞ instead of their
             // displacement), mobile ones not the quiet box; min and max as plain comparisons (a
             // NaN displacement is reported below, whatever the boxes hold).
-            let (mut all, mut quiet) = (st.disp_box, st.quiet_box);
+            let (mut all, mut quiet, mut quiet_d2) = (st.disp_box, st.quiet_box, 0.0f64);
             let (mut frontier, mut bad) = (false, false);
             let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
             for k in 0..x.len() {
@@ -188,9 +193,12 @@ pub fn kick_drift(
                 };
                 all = widen(all, d);
                 quiet = widen(quiet, if mb[k] { [inf, ninf, inf, ninf] } else { d });
+                let q2 = if mb[k] | fz[k] { 0.0 } else { d2 };
+                quiet_d2 = if q2 > quiet_d2 { q2 } else { quiet_d2 };
             }
             st.disp_box = all;
             st.quiet_box = quiet;
+            st.quiet_d2 = quiet_d2;
             st.frontier = frontier;
             if bad {
                 st.non_finite = (0..x.len())
@@ -205,6 +213,7 @@ pub fn kick_drift(
         .reduce(DriftStat::default, |a, b| DriftStat {
             disp_box: union(a.disp_box, b.disp_box),
             quiet_box: union(a.quiet_box, b.quiet_box),
+            quiet_d2: a.quiet_d2.max(b.quiet_d2),
             frontier: a.frontier || b.frontier,
             non_finite: match (a.non_finite, b.non_finite) {
                 (Some(i), Some(j)) => Some(i.min(j)),

@@ -120,7 +120,7 @@ impl Pipeline {
     /// Build the neighbour list and evaluate the forces of the current state. Called by
     /// [`Pipeline::step`] on a world that has never been stepped.
     pub fn prepare(&mut self, w: &mut World) -> Result<(), DemError> {
-        self.rebuild(w)?;
+        self.rebuild(w, None)?;
         self.forces(w)
     }
 
@@ -171,7 +171,7 @@ impl Pipeline {
         };
         if let Some(cause) = stale {
             self.counters.stale[cause as usize] += 1;
-            self.rebuild(w)?;
+            self.rebuild(w, Some(cause))?;
         }
         let t2 = self.tick();
 
@@ -199,8 +199,18 @@ impl Pipeline {
         Ok(())
     }
 
-    fn rebuild(&mut self, w: &mut World) -> Result<(), DemError> {
+    /// Rebuild the lists, partially (only a band at the top of the store, see
+    /// [`crate::neighbor::Span`]) when what went stale is the mobile discs' spread or the free
+    /// flight's frontier: both concern only the discs at the top of the disturbed sand.
+    fn rebuild(&mut self, w: &mut World, cause: Option<Stale>) -> Result<(), DemError> {
         let period = w.walls.lateral.period();
+        let span = match cause {
+            Some(Stale::SpreadMobile | Stale::Frontier) => {
+                w.neighbors
+                    .partial_span(&w.particles, w.tail.min(w.particles.n_local), period)
+            }
+            _ => crate::neighbor::Span::FULL,
+        };
         w.sync_tail();
         let skin_m = w.neighbors.mobile_skin(period);
         let (top, reference) = disturbed(w);
@@ -221,8 +231,14 @@ impl Pipeline {
             free: w.free_velocity,
             floor: w.target.y + w.disc.radius(),
         };
-        w.neighbors
-            .rebuild(&mut w.particles, period, w.frozen_above, limit, motion)?;
+        w.neighbors.rebuild(
+            &mut w.particles,
+            period,
+            w.frozen_above,
+            limit,
+            motion,
+            span,
+        )?;
         w.settle_tail(limit, sorts);
         check_escape(w)?;
         w.walls.rebuild(
@@ -303,8 +319,11 @@ impl Pipeline {
 ///
 /// - Non-frozen pairs: |d_i − d_j| is at most the diagonal of the box holding every displacement
 ///   (a common drift of all discs costs nothing). Pairs of quiet discs were listed within D + s,
-///   so the quiet discs' own box is held to s; pairs with a mobile disc were listed within
-///   D + s_m, so the box of all non-frozen discs is held to s_m.
+///   so the quiet discs' own box (or twice their largest displacement, when smaller) is held to
+///   s; pairs with a mobile disc were listed within D + s_m, so the box of all non-frozen discs
+///   is held to s_m. Displacements d = x − x_ref are measured from each disc's reference, the
+///   position its pairs were listed by, whenever that was set (a partial rebuild keeps some):
+///   the bounds hold for any mix.
 /// - Non-frozen against frozen: the frontier test in the drift.
 /// - Discs not listed near the target had a gap of at least their skin (s quiet, s_m mobile),
 ///   which closes by Δx_t − Δy_i; near a side wall likewise by |Δx_i|.

@@ -87,7 +87,14 @@ fn every_rebuild_carries_each_contact_history_exactly() {
                 sorts += c.neighbors.sorts_next() as u32;
                 let (n, period) = (c.len(), c.walls.lateral.period());
                 c.neighbors
-                    .rebuild(&mut c.particles, period, f64::INFINITY, n, motion)
+                    .rebuild(
+                        &mut c.particles,
+                        period,
+                        f64::INFINITY,
+                        n,
+                        motion,
+                        neighbor::Span::FULL,
+                    )
                     .unwrap();
                 assert_eq!(histories(&c), before, "periodic {period:?}, step {k}");
             }

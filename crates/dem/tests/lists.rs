@@ -1,6 +1,7 @@
 //! The neighbour lists against brute force: with quiet and mobile discs (two skins), every pair
-//! is listed exactly when the rule of `neighbor/build.rs` says so, once (under its lower index),
-//! each chunk's reach covers its entries, and no touching pair is ever missing between rebuilds.
+//! is listed exactly when the rule of `neighbor/build.rs` says so at the discs' reference
+//! positions, once (under its lower index), each chunk's reach covers its entries, and no
+//! touching pair is ever missing between rebuilds, partial rebuilds included.
 
 mod common;
 use common::*;
@@ -60,22 +61,37 @@ fn listed(w: &World) -> Vec<Vec<u32>> {
 
 fn gap(w: &World, i: usize, j: usize) -> f64 {
     let p = &w.particles;
-    let mut dx = p.x[j] - p.x[i];
+    separation(w, (p.x[i], p.y[i]), (p.x[j], p.y[j]))
+}
+
+/// Distance of the reference positions (those the lists were built from).
+fn ref_gap(w: &World, i: usize, j: usize) -> f64 {
+    let p = &w.particles;
+    separation(w, (p.x_ref[i], p.y_ref[i]), (p.x_ref[j], p.y_ref[j]))
+}
+
+fn separation(w: &World, a: (f64, f64), b: (f64, f64)) -> f64 {
+    let mut dx = b.0 - a.0;
     if let Some(period) = w.walls.lateral.period() {
         dx = neighbor::min_image(dx, period);
     }
-    (dx * dx + (p.y[j] - p.y[i]).powi(2)).sqrt()
+    (dx * dx + (b.1 - a.1).powi(2)).sqrt()
 }
 
 fn check(lateral: Lateral, seed: u64, free_flight: bool) {
     let (pos, vel) = bed_and_stream(seed);
-    let mut w = World::new(spec(pos, vel, 0.8, 0.5, lateral)).unwrap();
+    let w = World::new(spec(pos, vel, 0.8, 0.5, lateral)).unwrap();
+    check_world(w, free_flight, 600);
+}
+
+/// Steps `w`, checking the lists against brute force at every step; returns it.
+fn check_world(mut w: World, free_flight: bool, steps: usize) -> World {
     w.free_flight = free_flight;
     let mut pipe = Pipeline::new();
     let (s, sm) = (w.neighbors.skin, w.neighbors.skin_mobile);
     let mut builds = 0;
     let mut saw_mobile = (false, false);
-    for k in 0..600 {
+    for k in 0..steps {
         pipe.step(&mut w).unwrap();
         if k == 0 {
             assert_eq!(w.neighbors.frozen > 0, free_flight, "frozen discs");
@@ -88,14 +104,15 @@ fn check(lateral: Lateral, seed: u64, free_flight: bool) {
             let mobile = p.mobile.iter().filter(|&&m| m).count();
             saw_mobile.0 |= mobile > 0;
             saw_mobile.1 |= mobile < n;
-            // Just rebuilt: listed exactly by the rule.
+            // Just rebuilt: listed exactly by the rule, at the reference positions (the current
+            // ones but for the discs a partial rebuild kept).
             for (i, list) in lists.iter().enumerate() {
                 for j in 0..n {
                     if i == j {
                         continue;
                     }
                     let cut = if p.mobile[i] || p.mobile[j] { sm } else { s } + D;
-                    let want = gap(&w, i, j) < cut && !p.frozen[i] && !p.frozen[j];
+                    let want = ref_gap(&w, i, j) < cut && !p.frozen[i] && !p.frozen[j];
                     let has = list.contains(&(j as u32));
                     assert_eq!(
                         has,
@@ -103,7 +120,7 @@ fn check(lateral: Lateral, seed: u64, free_flight: bool) {
                         "pair {i}-{j} (mobile {} {}) at {:.4} D, cutoff {:.2} D",
                         p.mobile[i],
                         p.mobile[j],
-                        gap(&w, i, j) / D,
+                        ref_gap(&w, i, j) / D,
                         cut / D
                     );
                 }
@@ -124,6 +141,81 @@ fn check(lateral: Lateral, seed: u64, free_flight: bool) {
     }
     assert!(saw_mobile.0 && saw_mobile.1, "both classes must occur");
     assert!(builds > 3, "{builds} rebuilds");
+    w
+}
+
+/// A nearly still bed of several chunks (a square lattice at 0.999 D, so disturbed from the
+/// start, like compacted sand) on the target, and a stream falling onto it: the rebuilds the
+/// stream sets off redo only the rows near the top.
+fn bed_under_stream(cols: usize, rows: usize, stream: usize, seed: u64) -> (Vec<Vec2>, Vec<Vec2>) {
+    let a = 0.999 * D;
+    let mut pos: Vec<Vec2> = (0..rows * cols)
+        .map(|k| {
+            Vec2::new(
+                (0.5 + (k % cols) as f64) * a + 0.1 * D,
+                (0.5 + (k / cols) as f64) * a,
+            )
+        })
+        .collect();
+    let mut vel = vec![Vec2::ZERO; pos.len()];
+    let top = rows as f64 * a;
+    let (sp, _) = random_box(stream, cols as f64 * a, 12.0 * D, 1.0, seed);
+    pos.extend(
+        sp.iter()
+            .map(|q| Vec2::new(q.x + 0.1 * D, q.y + top + 0.5 * D)),
+    );
+    vel.extend(sp.iter().map(|_| Vec2::new(0.0, -200.0)));
+    // The first disc's velocity is the free stream's (the rebuilds re-sort the store by cell).
+    let last = pos.len() - 1;
+    pos.swap(0, last);
+    vel.swap(0, last);
+    (pos, vel)
+}
+
+#[test]
+fn partial_rebuilds_miss_no_contact() {
+    for (lateral, free_flight, seed) in [
+        (
+            Lateral::Walls {
+                width: (40.0 * 0.999 + 0.2) * D,
+            },
+            false,
+            1,
+        ),
+        (
+            Lateral::Walls {
+                width: (40.0 * 0.999 + 0.2) * D,
+            },
+            true,
+            2,
+        ),
+        (
+            Lateral::Periodic {
+                width: (40.0 * 0.999 + 0.2) * D,
+            },
+            false,
+            3,
+        ),
+    ] {
+        let (pos, vel) = bed_under_stream(40, 30, 150, seed);
+        let n = pos.len();
+        let w = World::new(spec(pos, vel, 0.8, 0.5, lateral)).unwrap();
+        let w = check_world(w, free_flight, 600);
+        let nb = &w.neighbors;
+        assert!(
+            nb.partial_builds > 0 && nb.partial_builds < nb.builds,
+            "{} partial of {} rebuilds",
+            nb.partial_builds,
+            nb.builds
+        );
+        // The kept rows were kept: fewer rows rebuilt than a full rebuild each time.
+        assert!(
+            nb.rebuilt_rows < n as u64 * nb.builds,
+            "{} rows rebuilt in {} rebuilds of {n} discs",
+            nb.rebuilt_rows,
+            nb.builds
+        );
+    }
 }
 
 #[test]
@@ -181,4 +273,29 @@ fn a_narrow_periodic_column_falls_back_to_one_skin() {
     .unwrap();
     Pipeline::new().step(&mut w).unwrap();
     assert!(w.particles.mobile.iter().any(|&m| m));
+}
+
+#[test]
+fn a_disc_falling_past_kept_rows_is_listed_with_them() {
+    // A still bed 20 D wide (its top rows mobile by their depth, the rest quiet) and one disc
+    // falling past its side, 1.7 D from its last column, without touching it. It keeps the
+    // highest index between re-sorts, so a partial rebuild must rebuild the bed rows it passes.
+    let a = 0.999 * D;
+    let (cols, rows) = (20, 40);
+    let mut pos = vec![Vec2::new(19.5 * a + 1.7 * D, 45.0 * D)];
+    let mut vel = vec![Vec2::new(0.0, -200.0)];
+    for k in 0..cols * rows {
+        pos.push(Vec2::new(
+            (0.5 + (k % cols) as f64) * a,
+            (0.5 + (k / cols) as f64) * a,
+        ));
+        vel.push(Vec2::ZERO);
+    }
+    let w = World::new(spec(pos, vel, 0.8, 0.5, Lateral::Walls { width: 30.0 * D })).unwrap();
+    let w = check_world(w, false, 1900);
+    assert!(
+        w.neighbors.partial_builds > 5,
+        "{}",
+        w.neighbors.partial_builds
+    );
 }

@@ -49,8 +49,9 @@ impl Walls {
         }
     }
 
-    /// Rebuild the candidate lists: discs whose gap to a plane is below their skin [m]
-    /// (`skins.1` for mobile discs, `skins.0` for the others).
+    /// Rebuild the candidate lists: discs whose gap to a plane, from their reference position
+    /// (the current one but after a partial neighbour rebuild, see [`crate::neighbor::Span`]),
+    /// is below their skin [m] (`skins.1` for mobile discs, `skins.0` for the others).
     /// Only discs `0..n` are considered (the deferred tail is clear of every plane).
     pub fn rebuild(
         &mut self,
@@ -66,17 +67,17 @@ impl Walls {
         let reaches = [radius + skins.0, radius + skins.1];
         let n = n.min(p.n_local);
         for i in 0..n {
-            if p.y[i] - target.y < reaches[p.mobile[i] as usize] {
+            if p.y_ref[i] - target.y < reaches[p.mobile[i] as usize] {
                 self.near_target.push(i as u32);
             }
         }
         if let Lateral::Walls { width } = self.lateral {
             for i in 0..n {
                 let reach = reaches[p.mobile[i] as usize];
-                if p.x[i] < reach {
+                if p.x_ref[i] < reach {
                     self.near_left.push(i as u32);
                 }
-                if width - p.x[i] < reach {
+                if width - p.x_ref[i] < reach {
                     self.near_right.push(i as u32);
                 }
             }

@@ -104,10 +104,11 @@ struct Source<'a> {
 }
 
 impl NeighborList {
-    /// Copy positions and classes into cell order for the candidate scans and bin the mobile
-    /// discs. After a re-sort the store itself is in cell order; `perm` (kept for the history
-    /// carry) then maps new indices to old ones, and the cell run of slot k is disc k.
-    pub(super) fn gather_cells(&mut self, p: &Particles, n: usize, sorted: bool) {
+    /// Copy the reference positions and classes of discs `lo..n` into cell order for the
+    /// candidate scans and bin the mobile discs. After a re-sort (always full) the store itself
+    /// is in cell order; `perm` (kept for the history carry) then maps new indices to old ones,
+    /// and the cell run of slot k is disc k.
+    pub(super) fn gather_cells(&mut self, p: &Particles, lo: usize, n: usize, sorted: bool) {
         self.xs.clear();
         self.ys.clear();
         self.cls.clear();
@@ -121,12 +122,14 @@ impl NeighborList {
             }
         };
         if sorted {
-            self.xs.extend_from_slice(&p.x[..n]);
-            self.ys.extend_from_slice(&p.y[..n]);
+            self.xs.extend_from_slice(&p.x_ref[..n]);
+            self.ys.extend_from_slice(&p.y_ref[..n]);
             self.cls.extend((0..n).map(class));
         } else {
-            self.xs.extend(self.perm.iter().map(|&i| p.x[i as usize]));
-            self.ys.extend(self.perm.iter().map(|&i| p.y[i as usize]));
+            self.xs
+                .extend(self.perm.iter().map(|&i| p.x_ref[i as usize]));
+            self.ys
+                .extend(self.perm.iter().map(|&i| p.y_ref[i as usize]));
             self.cls
                 .extend(self.perm.iter().map(|&i| class(i as usize)));
         }
@@ -141,7 +144,7 @@ impl NeighborList {
                 m.idx.push(j as u32);
                 m.x.push(self.xs[k]);
                 m.y.push(self.ys[k]);
-                m.cell.push(self.cell_of[self.perm[k] as usize]);
+                m.cell.push(self.cell_of[self.perm[k] as usize - lo]);
             }
         }
         m.class.clear();
@@ -150,12 +153,24 @@ impl NeighborList {
         self.mobile = m.idx.len();
     }
 
-    /// Lists for discs `0..n`; discs from `n` to `n_local` get empty ones.
-    pub(super) fn build_lists(&mut self, p: &Particles, n: usize, sorted: bool, skin_m: f64) {
+    /// Lists for discs `lo..n` (by their reference positions); discs from `n` to `n_local` get
+    /// empty ones, the rows of the chunks below `lo` (a multiple of [`CHUNK`]) are kept.
+    pub(super) fn build_lists(
+        &mut self,
+        p: &Particles,
+        lo: usize,
+        n: usize,
+        sorted: bool,
+        skin_m: f64,
+    ) {
         let n_all = p.n_local;
         let nchunks = n_all.div_ceil(CHUNK);
         std::mem::swap(&mut self.chunks, &mut self.spare);
         self.chunks.resize_with(nchunks, ListChunk::default);
+        let kept = lo / CHUNK;
+        for (new, old) in self.chunks[..kept].iter_mut().zip(&mut self.spare[..kept]) {
+            std::mem::swap(new, old);
+        }
         let g: Grid = self.grid;
         let cut2 = self.cutoff() * self.cutoff();
         let cutm = self.diameter + skin_m;
@@ -170,7 +185,7 @@ impl NeighborList {
         let old_list = &self.spare;
         let perm = sorted.then_some(&self.perm[..]);
         let old_index = |i: usize| perm.map_or(i, |p| p[i] as usize);
-        let (x, y, id, frozen, mobile) = (&p.x, &p.y, &p.id, &p.frozen, &p.mobile);
+        let (x, y, id, frozen, mobile) = (&p.x_ref, &p.y_ref, &p.id, &p.frozen, &p.mobile);
         let main = Source {
             x: &self.xs,
             y: &self.ys,
@@ -189,10 +204,11 @@ impl NeighborList {
         let period = g.period.unwrap_or(f64::INFINITY);
         // Rows of the main grid that have cell runs (see `bin`).
         let rows = (0, (cell_start.len() - 1) / g.nx - 1);
-        self.chunks
+        self.chunks[kept..]
             .par_iter_mut()
             .enumerate()
             .for_each(|(c, chunk)| {
+                let c = kept + c;
                 let lo = c * CHUNK;
                 let hi = (lo + CHUNK).min(n_all);
                 chunk.start.clear();
@@ -213,7 +229,7 @@ impl NeighborList {
                     let (xi, yi) = (x[i], y[i]);
                     let old_i = old_index(i);
                     // The cell binned for this disc (indexed by its index at binning time).
-                    let cell = cell_of[old_i] as usize;
+                    let cell = cell_of[old_i - kept * CHUNK] as usize;
                     let (cx, cy) = (cell % g.nx, cell / g.nx);
                     let contacts = if sorted {
                         old_contacts.of(old_i)

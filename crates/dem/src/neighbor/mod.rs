@@ -15,8 +15,18 @@
 //! planes; `step.rs`), so no pair closer than D can be missing. The quiet discs far outnumber the
 //! mobile ones, so the lists stay nearly as short as with one skin s while the rebuilds come
 //! as rarely as with s_m.
+//!
+//! Pairs are listed by the discs' *reference* positions (`x_ref`, from which the displacements
+//! of the staleness tests are measured); a full rebuild sets every reference to the current
+//! position. The rebuilds set off by the mobile discs, at the top of the disturbed sand, are
+//! mostly *partial* (`partial.rs`): the rows of the still sand below keep their entries and
+//! their discs their references, and only a band at the top of the cell-ordered store is
+//! re-binned and re-listed.
 
 mod build;
+mod partial;
+
+pub use partial::{Span, PARTIAL_MOVED};
 
 use crate::error::DemError;
 use crate::math::Vec2;
@@ -139,6 +149,10 @@ pub struct NeighborList {
     pub grid: Grid,
     /// Number of rebuilds so far.
     pub builds: u64,
+    /// Of [`NeighborList::builds`], how many were partial (see [`Span`]).
+    pub partial_builds: u64,
+    /// Sum over rebuilds of the discs whose rows were rebuilt.
+    pub rebuilt_rows: u64,
     /// Discs frozen in free flight at the last rebuild.
     pub frozen: usize,
     spare: Vec<ListChunk>,
@@ -216,7 +230,10 @@ impl NeighborList {
     /// (see [`Motion::floor`]), else quiet (see `build.rs`).
     /// Only discs `0..limit` are looked at, binned and (at a re-sort, see
     /// [`NeighborList::sorts_next`]) permuted; the rest (the tail, see `tail.rs`) must be frozen
-    /// already and stays so, in place.
+    /// already and stays so, in place. `span` says which rows to rebuild (a partial rebuild, see
+    /// [`Span`] and [`NeighborList::partial_span`]; a re-sort is always full). Pairs are listed
+    /// by the discs' reference positions, which the rebuild sets to the current ones from
+    /// `span.reset_from` on.
     pub fn rebuild(
         &mut self,
         p: &mut Particles,
@@ -224,50 +241,64 @@ impl NeighborList {
         frozen_above: f64,
         limit: usize,
         motion: Motion,
+        span: Span,
     ) -> Result<(), DemError> {
         let n_all = p.n_local;
         let n = limit.min(n_all);
         let sorted = self.sorts_next();
+        let span = if sorted || self.chunks.len() != n_all.div_ceil(CHUNK) {
+            Span::FULL
+        } else {
+            span
+        };
+        let (lo, r0) = (span.rows_from.min(n), span.reset_from.min(n));
+        debug_assert!(lo.is_multiple_of(CHUNK) && lo <= r0);
         if let Some(w) = period {
-            for x in p.x[..n].iter_mut() {
+            for x in p.x[r0..n].iter_mut() {
                 *x = x.rem_euclid(w);
             }
         }
-        // The grid spans every disc, tail included, so that the cells and hence every list are
-        // exactly those of a rebuild that looks at all discs.
-        self.grid = self.make_grid(p, n_all, period)?;
-        self.bin(p, n);
+        // Binned (and listed) by the reference positions; the reset discs' are their current ones.
+        p.x_ref[r0..n].copy_from_slice(&p.x[r0..n]);
+        p.y_ref[r0..n].copy_from_slice(&p.y[r0..n]);
+        // The grid spans every disc from `lo`, tail included, so that the cells and hence every
+        // list are exactly those of a rebuild that looks at all of them.
+        self.grid = self.make_grid(p, lo, n, period)?;
+        self.bin(p, lo, n);
         let skin_m = self.mobile_skin(period);
         let longer = skin_m > self.skin;
         // Only with the longer skin can a disc be mobile.
-        self.agitated_above(p, n, if longer { motion.floor } else { f64::INFINITY });
+        self.agitated_above(p, lo, n, if longer { motion.floor } else { f64::INFINITY });
         if sorted {
             self.old_ids.clear();
             self.old_ids.extend_from_slice(&p.id);
             // The tail keeps its places (it is in cell order from an earlier re-sort).
             p.permute(&self.perm, &mut self.permute);
         }
-        let mut frozen = n_all - n;
+        // The kept discs keep their flags (none is frozen when the span comes from
+        // `partial_span`; counted all the same).
+        let mut frozen = n_all - n + p.frozen[..r0].iter().filter(|&&f| f).count();
         let reference = motion.reference;
         let thr = self.mobile_speed * (motion.free - reference).norm();
         let thr2 = if longer { thr * thr } else { f64::INFINITY };
         let nx = self.grid.nx;
-        for i in 0..n {
+        for i in r0..n {
             let f = p.untouched[i] && p.y[i] > frozen_above;
             let (dvx, dvy) = (p.vx[i] - reference.x, p.vy[i] - reference.y);
-            // The cell binned for this disc (`cell_of` is indexed by the index at binning).
+            // The cell binned for this disc (`cell_of` is indexed by the index at binning,
+            // less `lo`).
             let old_i = if sorted { self.perm[i] as usize } else { i };
-            let above = self.col_above[self.cell_of[old_i] as usize % nx];
+            let above = self.col_above[self.cell_of[old_i - lo] as usize % nx];
             p.frozen[i] = f;
             p.mobile[i] = !f && (dvx * dvx + dvy * dvy > thr2 || p.y[i] > above);
             frozen += f as usize;
         }
         self.frozen = frozen;
-        self.gather_cells(p, n, sorted);
-        self.build_lists(p, n, sorted, skin_m);
-        p.x_ref[..n].copy_from_slice(&p.x[..n]);
-        p.y_ref[..n].copy_from_slice(&p.y[..n]);
+        self.gather_cells(p, lo, n, sorted);
+        self.build_lists(p, lo, n, sorted, skin_m);
         self.builds += 1;
+        self.partial_builds += !span.is_full() as u64;
+        self.rebuilt_rows += (n - lo) as u64;
         Ok(())
     }
 
@@ -276,7 +307,7 @@ impl NeighborList {
     /// `mobile_depth` across (wrapped when periodic), or `floor`, less `mobile_depth`. Local,
     /// so that a rough front across a wide column does not leave its low parts quiet. Called
     /// after `bin`, before any re-sort.
-    fn agitated_above(&mut self, p: &Particles, n: usize, floor: f64) {
+    fn agitated_above(&mut self, p: &Particles, lo: usize, n: usize, floor: f64) {
         let g = self.grid;
         self.col_above.clear();
         if floor == f64::INFINITY {
@@ -286,10 +317,10 @@ impl NeighborList {
         }
         self.col_top.clear();
         self.col_top.resize(g.nx, floor);
-        for i in 0..n {
+        for i in lo..n {
             if !p.untouched[i] {
-                let cx = self.cell_of[i] as usize % g.nx;
-                self.col_top[cx] = self.col_top[cx].max(p.y[i]);
+                let cx = self.cell_of[i - lo] as usize % g.nx;
+                self.col_top[cx] = self.col_top[cx].max(p.y_ref[i]);
             }
         }
         let k = ((self.mobile_depth / g.cw).ceil() as usize).min(g.nx);
@@ -315,14 +346,25 @@ impl NeighborList {
         self.builds.is_multiple_of(SORT_EVERY)
     }
 
-    fn make_grid(&self, p: &Particles, n: usize, period: Option<f64>) -> Result<Grid, DemError> {
+    /// The grid over the reference positions of discs `lo..n` and the current ones of the tail
+    /// (`n..n_local`).
+    fn make_grid(
+        &self,
+        p: &Particles,
+        lo: usize,
+        n: usize,
+        period: Option<f64>,
+    ) -> Result<Grid, DemError> {
         let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for i in 0..n {
-            xmin = xmin.min(p.x[i]);
-            xmax = xmax.max(p.x[i]);
-            ymin = ymin.min(p.y[i]);
-            ymax = ymax.max(p.y[i]);
+        let (xs, ys) = (&p.x_ref[lo..n], &p.y_ref[lo..n]);
+        let (xt, yt) = (&p.x[n..p.n_local], &p.y[n..p.n_local]);
+        for (&x, &y) in xs.iter().zip(ys).chain(xt.iter().zip(yt)) {
+            xmin = xmin.min(x);
+            xmax = xmax.max(x);
+            ymin = ymin.min(y);
+            ymax = ymax.max(y);
         }
+        let n = p.n_local - lo;
         if n == 0 {
             (xmin, xmax, ymin, ymax) = (0.0, 0.0, 0.0, 0.0);
         }
@@ -370,13 +412,14 @@ impl NeighborList {
         })
     }
 
-    /// Counting sort by cell (stable, so deterministic): `perm` lists the discs in cell order,
-    /// `cell_start` where each cell's run begins.
-    fn bin(&mut self, p: &Particles, n: usize) {
+    /// Counting sort of discs `lo..n` by the cell of their reference position (stable, so
+    /// deterministic): `perm` lists them in cell order, `cell_start` where each cell's run
+    /// begins, `cell_of[i − lo]` disc i's cell.
+    fn bin(&mut self, p: &Particles, lo: usize, n: usize) {
         let g = self.grid;
         self.cell_of.clear();
-        self.cell_of.extend((0..n).map(|i| {
-            let (cx, cy) = g.cell_xy(p.x[i], p.y[i]);
+        self.cell_of.extend((lo..n).map(|i| {
+            let (cx, cy) = g.cell_xy(p.x_ref[i], p.y_ref[i]);
             (cy * g.nx + cx) as u32
         }));
         // Only the rows up to two above the highest binned disc can be read by the list build
@@ -392,11 +435,11 @@ impl NeighborList {
             self.cell_start[c + 1] += self.cell_start[c];
         }
         self.perm.clear();
-        self.perm.resize(n, 0);
+        self.perm.resize(n - lo, 0);
         // Fill using cell_start as running cursors, then restore it.
         for (i, &c) in self.cell_of.iter().enumerate() {
             let slot = &mut self.cell_start[c as usize];
-            self.perm[*slot as usize] = i as u32;
+            self.perm[*slot as usize] = (lo + i) as u32;
             *slot += 1;
         }
         for c in (1..=ncell).rev() {
