@@ -6,7 +6,12 @@
 //! (The pair passes repeat without a drift, so the touching pairs' histories grow and they all
 //! slide: the Coulomb cap's branch is always taken here, unlike in a run.)
 //!
-//! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS]` (default 1).
+//! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS] [SIDE]` (default
+//! 1 thread, a lattice of SIDE = 100 discs square). Each round does the same work whatever the
+//! size, so a larger SIDE gives fewer passes per round, and its rounds go through the histories'
+//! change from sticking to sliding, where the pass costs up to twice as much (the Coulomb test's
+//! outcome mixed: on 600 × 600 discs, 1 thread, rounds of 11 passes ran 6.0 ns per entry while
+//! all stuck and 10–11 ns after, when the 100 × 100 lattice, all sliding, runs 5.5 ns).
 #[path = "../tests/common/mod.rs"]
 mod common;
 use common::D;
@@ -14,15 +19,18 @@ use dem::*;
 use std::time::Instant;
 
 fn main() {
-    let threads = match std::env::args().nth(1).map(|a| a.parse::<usize>()) {
-        None => 1,
+    let arg = |k: usize, default: usize| match std::env::args().nth(k).map(|a| a.parse::<usize>()) {
+        None => default,
         Some(Ok(t)) if t > 0 => t,
         _ => {
-            eprintln!("usage: pair_kernel [THREADS], THREADS a positive whole number");
+            eprintln!("usage: pair_kernel [THREADS] [SIDE], both positive whole numbers");
             std::process::exit(2);
         }
     };
-    let spec = common::lattice(100, 100, 3);
+    let (threads, side) = (arg(1, 1), arg(2, 100));
+    let spec = common::lattice(side, side, 3);
+    // The same work per round whatever the size.
+    let scale = |reps: usize| (reps * 10_000 / (side * side)).max(1);
     let mut w = World::new(spec).unwrap();
     Pipeline::new().prepare(&mut w).unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -36,7 +44,7 @@ fn main() {
     pool.install(|| {
         let mut times = Vec::new();
         for _ in 0..15 {
-            let reps = 400;
+            let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {
                 pairs::pair_forces(
@@ -70,7 +78,7 @@ fn main() {
         };
         let mut times = Vec::new();
         for _ in 0..15 {
-            let reps = 400;
+            let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {
                 integrate::kick_drift(&mut w.particles, n, 1e-12, 1e-12, 1e-12, fr);
@@ -84,7 +92,7 @@ fn main() {
         let mut pipe = Pipeline::new();
         let mut times = Vec::new();
         for _ in 0..15 {
-            let reps = 32;
+            let reps = scale(32);
             let t = Instant::now();
             for _ in 0..reps {
                 pipe.prepare(&mut w).unwrap();

@@ -46,12 +46,11 @@ pub fn pair_forces(
     let nchunks = n.div_ceil(CHUNK).min(lists.len());
     stats.clear();
     stats.resize(nchunks, PairStat::default());
-    let colours = 1 + lists[..nchunks]
-        .iter()
-        .map(|l| l.reach as usize)
-        .max()
-        .unwrap_or(0);
-    let span = colours * CHUNK;
+    let (unit, colours) = colouring(&lists[..nchunks]);
+    // Discs per writer unit and per group (a unit and the units its entries reach).
+    let unit_len = unit * CHUNK;
+    let span = colours * unit_len;
+    let nunits = nchunks.div_ceil(unit);
     let Particles {
         x,
         y,
@@ -67,88 +66,150 @@ pub fn pair_forces(
     // All of one length, so that one bounds check on a partner's index serves the five loads.
     let np = x.len();
     let (x, y, vx, vy, omega) = (&x[..], &y[..np], &vx[..np], &vy[..np], &omega[..np]);
-    let radius = 0.5 * diameter;
-    let d2 = diameter * diameter;
-    for colour in 0..colours.min(nchunks) {
-        // Group g holds chunk c = colour + g·colours (the writer) and the chunks it reaches.
-        let lo = colour * CHUNK;
-        lists[colour..nchunks]
-            .par_iter_mut()
+    for colour in 0..colours.min(nunits) {
+        // Group g holds unit u = colour + g·colours (the writer) and the units it reaches.
+        let lo = colour * unit_len;
+        lists[..nchunks]
+            .par_chunks_mut(unit)
+            .skip(colour)
             .step_by(colours)
             .zip(fx[lo..n].par_chunks_mut(span))
             .zip(fy[lo..n].par_chunks_mut(span))
             .zip(tq[lo..n].par_chunks_mut(span))
             .zip(untouched[lo..n].par_chunks_mut(span))
-            .zip(stats[colour..].par_iter_mut().step_by(colours))
+            .zip(stats.par_chunks_mut(unit).skip(colour).step_by(colours))
             .enumerate()
-            .for_each(|(g, (((((list, fx), fy), tq), untouched), stat))| {
-                let base = lo + g * span;
+            .for_each(|(g, (((((lists, fx), fy), tq), untouched), stats))| {
+                let gbase = lo + g * span;
                 // Likewise for the four slices the partner's share goes to.
                 let len = fx.len();
                 let (fy, tq, untouched) = (&mut fy[..len], &mut tq[..len], &mut untouched[..len]);
                 if colour == 0 {
-                    // No chunk has written to this group yet, and none of a later colour will
-                    // before this chunk's turn: clear it.
+                    // No unit has written to this group yet, and none of a later colour will
+                    // before this unit's turn: clear it.
                     fx.fill(0.0);
                     fy.fill(0.0);
                     tq.fill(0.0);
                 }
-                let mut st = PairStat::default();
-                for k in 0..CHUNK.min(n - base) {
-                    let i = base + k;
-                    let (xi, yi) = (x[i], y[i]);
-                    let vi = Vec2::new(vx[i], vy[i]);
-                    let wi = omega[i];
-                    let mut f = Vec2::ZERO;
-                    let mut t = 0.0;
-                    let mut touching = false;
-                    let (a, b) = (list.start[k] as usize, list.start[k + 1] as usize);
-                    for e in a..b {
-                        let j = list.nbr[e] as usize;
-                        let mut dx = x[j] - xi;
-                        if let Some(w) = period {
-                            dx = min_image(dx, w);
-                        }
-                        let dy = y[j] - yi;
-                        let r2 = dx * dx + dy * dy;
-                        if r2 >= d2 {
-                            // Only a contact that just ended has history to discard; skip the
-                            // store for the many entries that are already zero.
-                            if list.xi[e] != 0.0 {
-                                list.xi[e] = 0.0;
-                            }
-                            continue;
-                        }
-                        let r = r2.sqrt();
-                        let nrm = Vec2::new(dx / r, dy / r);
-                        let overlap = diameter - r;
-                        let w = vi - Vec2::new(vx[j], vy[j]);
-                        let spin = radius * (wi + omega[j]);
-                        let (fc, ft) = model.force(overlap, nrm, w, spin, dt, &mut list.xi[e]);
-                        f += fc;
-                        t += radius * ft;
-                        // j > i lies in this group (the reach), so below base + span.
-                        let jl = j - base;
-                        fx[jl] -= fc.x;
-                        fy[jl] -= fc.y;
-                        tq[jl] += radius * ft;
-                        untouched[jl] = false;
-                        st.contacts += 1;
-                        touching = true;
-                        if overlap > st.max_overlap {
-                            st.max_overlap = overlap;
-                            st.at = (i as u32, j as u32);
-                        }
-                    }
-                    fx[k] += f.x;
-                    fy[k] += f.y;
-                    tq[k] += t;
-                    if touching {
-                        untouched[k] = false;
-                    }
+                for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
+                    let base = gbase + u * CHUNK;
+                    *stat = chunk_pass(
+                        list,
+                        base,
+                        gbase,
+                        n,
+                        (x, y, vx, vy, omega),
+                        (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]),
+                        model,
+                        (diameter, period, dt),
+                    );
                 }
-                *stat = st;
             });
     }
-    colours.min(nchunks)
+    colours.min(nunits)
+}
+
+/// Chunks per writer unit and the number of colours. A unit of G chunks whose entries reach at
+/// most B chunks past its last needs 1 + ⌈B/G⌉ colours; G = max(1, ⌊R/2⌋) for the largest
+/// reach R keeps that near 3 on a wide column (R ≈ 11 on paper-a: 4 colours instead of 12, so
+/// 3× fewer parallel passes and the rows of neighbouring chunks in one thread's run), and
+/// G = 1, one chunk per unit as before, on a narrow one.
+fn colouring(lists: &[ListChunk]) -> (usize, usize) {
+    let reach = lists.iter().map(|l| l.reach as usize).max().unwrap_or(0);
+    let unit = (reach / 2).max(1);
+    let beyond = lists
+        .iter()
+        .enumerate()
+        .map(|(c, l)| (c + l.reach as usize).saturating_sub((c / unit) * unit + unit - 1))
+        .max()
+        .unwrap_or(0);
+    (unit, 1 + beyond.div_ceil(unit))
+}
+
+/// x, y, v_x, v_y, ω of every disc.
+type Kinematics<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64], &'a [f64]);
+/// A group's slices of F_x, F_y, τ and the untouched flags.
+type Shares<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64], &'a mut [bool]);
+
+/// The pair pass over one chunk's rows: discs `base..base + CHUNK` (below `n`), whose partners'
+/// shares go to the group's slices, which start at disc `gbase`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn chunk_pass(
+    list: &mut ListChunk,
+    base: usize,
+    gbase: usize,
+    n: usize,
+    (x, y, vx, vy, omega): Kinematics,
+    (fx, fy, tq, untouched): Shares,
+    model: &ContactModel,
+    (diameter, period, dt): (f64, Option<f64>, f64),
+) -> PairStat {
+    let radius = 0.5 * diameter;
+    let d2 = diameter * diameter;
+    let mut st = PairStat::default();
+    if base >= n {
+        return st;
+    }
+    // All of one length, so that one bounds check on a partner's index serves the five loads,
+    // and likewise for the four slices the partner's share goes to.
+    let np = x.len();
+    let (y, vx, vy, omega) = (&y[..np], &vx[..np], &vy[..np], &omega[..np]);
+    let len = fx.len();
+    let (fy, tq, untouched) = (&mut fy[..len], &mut tq[..len], &mut untouched[..len]);
+    for k in 0..CHUNK.min(n - base) {
+        let i = base + k;
+        let kl = i - gbase;
+        let (xi, yi) = (x[i], y[i]);
+        let vi = Vec2::new(vx[i], vy[i]);
+        let wi = omega[i];
+        let mut f = Vec2::ZERO;
+        let mut t = 0.0;
+        let mut touching = false;
+        let (a, b) = (list.start[k] as usize, list.start[k + 1] as usize);
+        for e in a..b {
+            let j = list.nbr[e] as usize;
+            let mut dx = x[j] - xi;
+            if let Some(w) = period {
+                dx = min_image(dx, w);
+            }
+            let dy = y[j] - yi;
+            let r2 = dx * dx + dy * dy;
+            if r2 >= d2 {
+                // Only a contact that just ended has history to discard; skip the store for the
+                // many entries that are already zero.
+                if list.xi[e] != 0.0 {
+                    list.xi[e] = 0.0;
+                }
+                continue;
+            }
+            let r = r2.sqrt();
+            let nrm = Vec2::new(dx / r, dy / r);
+            let overlap = diameter - r;
+            let w = vi - Vec2::new(vx[j], vy[j]);
+            let spin = radius * (wi + omega[j]);
+            let (fc, ft) = model.force(overlap, nrm, w, spin, dt, &mut list.xi[e]);
+            f += fc;
+            t += radius * ft;
+            // j > i lies in this group (the reach), so below gbase + span.
+            let jl = j - gbase;
+            fx[jl] -= fc.x;
+            fy[jl] -= fc.y;
+            tq[jl] += radius * ft;
+            untouched[jl] = false;
+            st.contacts += 1;
+            touching = true;
+            if overlap > st.max_overlap {
+                st.max_overlap = overlap;
+                st.at = (i as u32, j as u32);
+            }
+        }
+        fx[kl] += f.x;
+        fy[kl] += f.y;
+        tq[kl] += t;
+        if touching {
+            untouched[kl] = false;
+        }
+    }
+    st
 }
