@@ -3,12 +3,14 @@
 //! Each pair is evaluated once, by the chunk of its lower index, which adds the force to its own
 //! disc and subtracts it from the partner (the kernel is exactly antisymmetric, see
 //! [`ContactModel::force`], so this is the force the partner would compute). A chunk's partners
-//! lie in the chunk itself or at most `reach` chunks ahead ([`crate::neighbor::ListChunk::reach`]),
-//! so the chunks are coloured c mod (reach + 1): the chunks of one colour write disjoint slices
-//! (their own and the `reach` after) and run in parallel; the colours run one after another.
-//! Every force is thus summed in an order fixed by the list alone (the contributions of lower
-//! chunks in colour order, then the disc's own chunk in index order), the same bits on any
-//! number of threads.
+//! lie in the chunk itself or at most `reach` chunks ahead ([`crate::neighbor::ListChunk::reach`]).
+//! The chunks are taken in writer units of G consecutive chunks (G = 1 unless the reach is long,
+//! see `colouring`), and the units are coloured u mod (1 + ⌈B/G⌉), B the farthest any unit's
+//! entries reach past its last chunk: the units of one colour write disjoint slices (their own
+//! and the ones they reach) and run in parallel; the colours run one after another. Every force
+//! is thus summed in an order fixed by the list alone (the contributions of lower units in
+//! colour order, then the disc's own unit in index order), the same bits on any number of
+//! threads.
 
 use crate::contact::ContactModel;
 use crate::math::Vec2;
