@@ -65,9 +65,7 @@ pub fn pair_forces(
         untouched,
         ..
     } = p;
-    // All of one length, so that one bounds check on a partner's index serves the five loads.
-    let np = x.len();
-    let (x, y, vx, vy, omega) = (&x[..], &y[..np], &vx[..np], &vy[..np], &omega[..np]);
+    let (x, y, vx, vy, omega) = (&x[..], &y[..], &vx[..], &vy[..], &omega[..]);
     for colour in 0..colours.min(nunits) {
         // Group g holds unit u = colour + g·colours (the writer) and the units it reaches.
         let lo = colour * unit_len;
@@ -83,9 +81,6 @@ pub fn pair_forces(
             .enumerate()
             .for_each(|(g, (((((lists, fx), fy), tq), untouched), stats))| {
                 let gbase = lo + g * span;
-                // Likewise for the four slices the partner's share goes to.
-                let len = fx.len();
-                let (fy, tq, untouched) = (&mut fy[..len], &mut tq[..len], &mut untouched[..len]);
                 if colour == 0 {
                     // No unit has written to this group yet, and none of a later colour will
                     // before this unit's turn: clear it.

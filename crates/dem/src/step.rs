@@ -204,13 +204,6 @@ impl Pipeline {
     /// flight's frontier: both concern only the discs at the top of the disturbed sand.
     fn rebuild(&mut self, w: &mut World, cause: Option<Stale>) -> Result<(), DemError> {
         let period = w.walls.lateral.period();
-        let span = match cause {
-            Some(Stale::SpreadMobile | Stale::Frontier) => {
-                w.neighbors
-                    .partial_span(&w.particles, w.tail.min(w.particles.n_local), period)
-            }
-            _ => crate::neighbor::Span::FULL,
-        };
         w.sync_tail();
         let skin_m = w.neighbors.mobile_skin(period);
         let (top, reference) = disturbed(w);
@@ -224,6 +217,14 @@ impl Pipeline {
         // the frontier has reached.
         let sorts = w.neighbors.sorts_next();
         let limit = w.rebuild_limit(w.frozen_above);
+        // Only after the tail is synced and the limit known: the discs leaving the tail are
+        // reset too, so the span checks them against the kept rows.
+        let span = match cause {
+            Some(Stale::SpreadMobile | Stale::Frontier) => {
+                w.neighbors.partial_span(&w.particles, limit, period)
+            }
+            _ => crate::neighbor::Span::FULL,
+        };
         // The same classes with the shortcut on or off (bar the frozen discs, which touch
         // nothing), so that both sum the same contacts in the same order.
         let motion = crate::neighbor::Motion {

@@ -82,14 +82,15 @@ fn check_against_brute_force(cols: usize, rows: usize, reach: usize) {
 
 #[test]
 fn pair_forces_match_brute_force_with_entries_one_chunk_ahead() {
-    // Rows of 60 discs: a chunk of 1024 discs reaches into the next.
+    // Rows of 60 discs: a chunk of 256 discs reaches into the next.
     check_against_brute_force(60, 40, 1);
 }
 
 #[test]
 fn pair_forces_match_brute_force_with_entries_several_chunks_ahead() {
-    // Rows of 1500 discs, longer than a chunk: the row above lies two or more chunks ahead.
-    check_against_brute_force(1500, 3, 2);
+    // Rows of 1500 discs, longer than a chunk: the row above lies several chunks ahead, so the
+    // pair pass colours writer units of more than one chunk (reach 4 or more).
+    check_against_brute_force(1500, 3, 4);
 }
 
 #[test]

@@ -246,10 +246,10 @@ impl NeighborList {
         let n_all = p.n_local;
         let n = limit.min(n_all);
         let sorted = self.sorts_next();
-        let span = if sorted || self.chunks.len() != n_all.div_ceil(CHUNK) {
-            Span::FULL
-        } else {
+        let span = if self.can_keep_rows(n_all) {
             span
+        } else {
+            Span::FULL
         };
         let (lo, r0) = (span.rows_from.min(n), span.reset_from.min(n));
         debug_assert!(lo.is_multiple_of(CHUNK) && lo <= r0);
@@ -364,8 +364,8 @@ impl NeighborList {
             ymin = ymin.min(y);
             ymax = ymax.max(y);
         }
-        let n = p.n_local - lo;
-        if n == 0 {
+        let count = p.n_local - lo;
+        if count == 0 {
             (xmin, xmax, ymin, ymax) = (0.0, 0.0, 0.0, 0.0);
         }
         if !(xmin.is_finite() && xmax.is_finite() && ymin.is_finite() && ymax.is_finite()) {
@@ -376,7 +376,7 @@ impl NeighborList {
         let c = self.cutoff();
         // Cap the number of cells at a few per disc so a stray disc far away cannot blow up
         // memory: cells only grow (still correct, just more candidate pairs).
-        let max_cells = (4 * n).max(64) as f64;
+        let max_cells = (4 * count).max(64) as f64;
         let span_x = period.unwrap_or(xmax - xmin).max(c);
         let span_y = (ymax - ymin).max(c);
         let mut cell = c;

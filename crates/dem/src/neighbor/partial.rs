@@ -52,8 +52,14 @@ impl Span {
 }
 
 impl NeighborList {
-    /// The span of a partial rebuild for discs `0..n` (the tail excluded; `period` the lateral
-    /// period): the discs from the chunk of the first one that is mobile, frozen, or has moved
+    /// Whether a rebuild may keep rows: not at a re-sort (indices change), and only with a list
+    /// of the store's chunks.
+    pub(super) fn can_keep_rows(&self, n_local: usize) -> bool {
+        !self.sorts_next() && self.chunks.len() == n_local.div_ceil(CHUNK)
+    }
+
+    /// The span of a partial rebuild of discs `0..n` (`n` the rebuild's limit: the tail is
+    /// synced and the discs that leave it are included; `period` the lateral period): the discs from the chunk of the first one that is mobile, frozen, or has moved
     /// more than [`PARTIAL_MOVED`] × skin since its reference position are reset; the rows
     /// below are kept as far as
     /// - their entries reach no reset disc (the discs they list keep their references and
@@ -69,7 +75,7 @@ impl NeighborList {
     /// re-sorts or no row can be kept. Deterministic (scans in index order).
     pub fn partial_span(&self, p: &Particles, n: usize, period: Option<f64>) -> Span {
         let n = n.min(p.n_local);
-        if self.sorts_next() || self.chunks.len() != p.n_local.div_ceil(CHUNK) {
+        if !self.can_keep_rows(p.n_local) {
             return Span::FULL;
         }
         let cut = self.diameter + self.mobile_skin(period);
@@ -83,6 +89,8 @@ impl NeighborList {
                 p.mobile[i] || p.frozen[i] || d2 > t2 || d2.is_nan()
             })
             .unwrap_or(n);
+        // (Discs still frozen from the last rebuild, those leaving the tail included, count as
+        // moved: `first` is below them, and `bottom` holds them.)
         // Reset from the first such disc's chunk on; the lowest of them, now.
         let cm = first / CHUNK;
         let bottom = p.y[cm * CHUNK..n]
