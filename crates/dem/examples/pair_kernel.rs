@@ -4,14 +4,17 @@
 //! ns per disc, and a rebuild (with its force pass subtracted) in ns per disc; min and median of
 //! 15 rounds each. The state is fixed, so two builds compare without the noise of a whole run.
 //! (The pair passes repeat without a drift, so the touching pairs' histories grow and they all
-//! slide: the Coulomb cap's branch is always taken here, unlike in a run.)
+//! slide.)
 //!
-//! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS] [SIDE]` (default
-//! 1 thread, a lattice of SIDE = 100 discs square). Each round does the same work whatever the
-//! size, so a larger SIDE gives fewer passes per round, and its rounds go through the histories'
-//! change from sticking to sliding, where the pass costs up to twice as much (the Coulomb test's
-//! outcome mixed: on 600 × 600 discs, 1 thread, rounds of 11 passes ran 6.0 ns per entry while
-//! all stuck and 10–11 ns after, when the 100 × 100 lattice, all sliding, runs 5.5 ns).
+//! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS] [SIDE] [PASS]`
+//! (default 1 thread, a lattice of SIDE = 100 discs square, PASS `best`: the vector pass for
+//! the chunks where enough entries touch, on a processor with AVX-512F; `scalar` forces the
+//! scalar one). Each round does the same work whatever the size, so a larger SIDE gives fewer
+//! passes per round. The lattice is no guide to the choice between the passes: its pattern of
+//! touching and non-touching entries repeats from row to row, so the scalar pass's branch on it
+//! is well predicted and the scalar pass is the faster here (600 × 600 discs, 1 thread: 5.4
+//! against 8.5 ns per entry), where in a run the pattern is irregular and the vector pass
+//! takes a quarter off the pair stage (see `dem/src/pairs/avx512.rs`).
 #[path = "../tests/common/mod.rs"]
 mod common;
 use common::D;
@@ -23,11 +26,19 @@ fn main() {
         None => default,
         Some(Ok(t)) if t > 0 => t,
         _ => {
-            eprintln!("usage: pair_kernel [THREADS] [SIDE], both positive whole numbers");
+            eprintln!("usage: pair_kernel [THREADS] [SIDE] [best|scalar], THREADS and SIDE positive whole numbers");
             std::process::exit(2);
         }
     };
     let (threads, side) = (arg(1, 1), arg(2, 100));
+    let kernel = match std::env::args().nth(3).as_deref() {
+        None | Some("best") => pairs::Kernel::best(),
+        Some("scalar") => pairs::Kernel::scalar(),
+        Some(other) => {
+            eprintln!("unknown pass {other:?}: give best or scalar");
+            std::process::exit(2);
+        }
+    };
     let spec = common::lattice(side, side, 3);
     // The same work per round whatever the size.
     let scale = |reps: usize| (reps * 10_000 / (side * side)).max(1);
@@ -48,6 +59,7 @@ fn main() {
             let t = Instant::now();
             for _ in 0..reps {
                 pairs::pair_forces(
+                    kernel,
                     &mut w.particles,
                     n,
                     &mut w.neighbors.chunks,
@@ -66,8 +78,8 @@ fn main() {
         let pair_ns = times[0] * entries as f64;
         let touching: u64 = stats.iter().map(|s| s.contacts).sum();
         println!(
-            "pairs: min {:.2}, median {:.2} ns per entry ({entries} entries, {touching} touching, {n} discs)",
-            times[0], times[7]
+            "pairs ({}): min {:.2}, median {:.2} ns per entry ({entries} entries, {touching} touching, {n} discs)",
+            kernel.name(), times[0], times[7]
         );
         // The two integration passes of a step (kick and drift, then kick), ns per disc.
         let fr = integrate::Frontier {

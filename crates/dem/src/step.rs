@@ -3,7 +3,7 @@
 
 use crate::error::DemError;
 use crate::integrate;
-use crate::pairs::{pair_forces, PairStat};
+use crate::pairs::{pair_forces, Kernel, PairStat};
 use crate::particles::Particles;
 use crate::world::World;
 
@@ -22,6 +22,8 @@ pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
 #[derive(Clone, Debug, Default)]
 pub struct Pipeline {
     pair_stats: Vec<PairStat>,
+    /// The pass over the pair rows (default [`Kernel::best`]; the same bits whichever runs).
+    pub kernel: Kernel,
     /// Work counters (rebuilds are also counted in the neighbour list).
     pub counters: Counters,
     /// Seconds spent per stage, when a clock was given with [`Pipeline::with_clock`].
@@ -260,6 +262,7 @@ impl Pipeline {
         let t0 = self.tick();
         let active = w.active_end();
         let colours = pair_forces(
+            self.kernel,
             &mut w.particles,
             active,
             &mut w.neighbors.chunks,

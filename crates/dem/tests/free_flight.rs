@@ -63,6 +63,9 @@ fn frozen_discs_change_nothing_but_rounding() {
     ] {
         let (a, frozen_a, ia) = run(true, lateral);
         let (b, frozen_b, ib) = run(false, lateral);
+        // A second plain run, rebuilding at every step: the same physics in another cell and
+        // summation order.
+        let (_, _, ic) = run_with(false, lateral, true, 0.0);
         assert!(
             frozen_a > 500,
             "the shortcut must engage: {frozen_a} frozen"
@@ -71,15 +74,23 @@ fn frozen_discs_change_nothing_but_rounding() {
         let scale = ib.last().unwrap().abs();
         assert!(scale > 0.0);
         // Rebuilds fall at other steps, so the cell order and the summation order differ: the
-        // runs part at round-off (~1e-13 of I_t by step 800), and the dense collisions amplify it
-        // chaotically, exactly as they amplify the difference between two plain runs that differ
-        // only in the skin (1e-12 at step 700, 1e-3 by step 1500, up to 3e-2 by step 4000). A
-        // missed contact would show as a jump of order one at once.
-        for (k, (x, y)) in ia.iter().zip(&ib).enumerate() {
-            let tol = if k <= 6 { 1e-9 } else { 5e-2 };
+        // runs part at round-off (~1e-13 of I_t by step 600), and the dense collisions amplify it
+        // chaotically, exactly as they amplify the difference between the two plain runs (from
+        // 1e-12 at step 600 to 1e-3 by step 1500 and up to 6e-2 by step 4000). So the shortcut
+        // must stay within round-off of the plain run until the chaos sets in, and after that
+        // within a few times the largest difference between the two plain runs so far; a missed
+        // contact would show as a jump of order one at once.
+        let mut spread = 0.0f64;
+        for (k, ((x, y), z)) in ia.iter().zip(&ib).zip(&ic).enumerate() {
+            spread = spread.max((z - y).abs());
+            let tol = if k <= 6 {
+                1e-9 * scale
+            } else {
+                3.0 * spread + 1e-3 * scale
+            };
             assert!(
-                (x - y).abs() <= tol * scale,
-                "sample {k}: target impulse {x} vs {y}"
+                (x - y).abs() <= tol,
+                "sample {k}: target impulse {x} vs {y} (two plain runs differ by up to {spread})"
             );
         }
         assert_eq!(a.len(), b.len());

@@ -1,6 +1,7 @@
 //! The pair pass (each pair once, both discs served, chunks of discs coloured by how far their
 //! entries reach) against brute force over all pairs, on columns where entries cross one and two
-//! chunk boundaries and the periodic seam; and the same bits on 1 and 2 threads.
+//! chunk boundaries and the periodic seam; the same bits on 1 and 2 threads; and the same bits
+//! from the scalar and the vector pass.
 
 mod common;
 use common::*;
@@ -28,7 +29,8 @@ fn brute(w: &World) -> (Loads, Contacts) {
             if d >= D {
                 continue;
             }
-            let nrm = Vec2::new(dx / d, dy / d);
+            let inv = 1.0 / d;
+            let nrm = Vec2::new(dx * inv, dy * inv);
             let u = Vec2::new(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j]);
             let spin = r * (p.omega[i] + p.omega[j]);
             let mut xi = 0.0;
@@ -117,4 +119,43 @@ fn pair_forces_are_the_same_bits_on_one_and_two_threads() {
     let (a, builds) = run(1);
     assert!(builds > 1, "{builds} rebuilds");
     assert_eq!(a, run(2).0);
+}
+
+/// The state after `steps` steps of `w` with the pair pass `kernel`, as bits.
+fn bits_after(mut w: World, kernel: pairs::Kernel, steps: usize) -> Vec<u64> {
+    let mut pipe = Pipeline::new();
+    pipe.kernel = kernel;
+    for _ in 0..steps {
+        pipe.step(&mut w).unwrap();
+    }
+    let p = &w.particles;
+    let mut bits: Vec<u64> = [&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.tq]
+        .iter()
+        .flat_map(|a| a.iter().map(|v| v.to_bits()))
+        .collect();
+    bits.push(w.impulses.target.to_bits());
+    bits
+}
+
+#[test]
+fn the_vector_pass_gives_the_scalar_passs_bits() {
+    let best = pairs::Kernel::best();
+    // Without AVX-512 both runs take the scalar pass (and this only checks it is repeatable).
+    eprintln!("best pass on this processor: {}", best.name());
+    // A periodic lattice whose rows reach several chunks ahead, jostled into sliding contacts.
+    let a = bits_after(World::new(lattice(1500, 3, 9)).unwrap(), best, 300);
+    let b = bits_after(
+        World::new(lattice(1500, 3, 9)).unwrap(),
+        pairs::Kernel::scalar(),
+        300,
+    );
+    assert!(a == b, "lattice: the passes differ");
+    // A column striking the target between frictional side walls.
+    let (pos, jitter) = random_box(1200, 20.0 * D, 150.0 * D, 20.0, 4);
+    let vel: Vec<Vec2> = jitter.iter().map(|u| *u + Vec2::new(0.0, -150.0)).collect();
+    let walls = Lateral::Walls { width: 20.0 * D };
+    let column = || World::new(spec(pos.clone(), vel.clone(), 0.8, 0.7, walls)).unwrap();
+    let a = bits_after(column(), best, 3000);
+    let b = bits_after(column(), pairs::Kernel::scalar(), 3000);
+    assert!(a == b, "column: the passes differ");
 }

@@ -45,6 +45,9 @@ pub struct ContactModel {
     pub damp: f64,
     /// Coulomb friction coefficient μ.
     pub mu: f64,
+    /// μ/K_s [m/N]: the sliding bound on the tangential displacement per newton of normal force
+    /// (+∞ for K_s = 0).
+    pub slip: f64,
     /// Effective mass [kg].
     pub m_eff: f64,
     /// Coefficient of restitution the damping was derived from.
@@ -87,6 +90,11 @@ impl ContactModel {
             gamma_n,
             damp: spec.m_eff * gamma_n,
             mu: spec.friction,
+            slip: if spec.ks > 0.0 {
+                spec.friction / spec.ks
+            } else {
+                f64::INFINITY
+            },
             m_eff: spec.m_eff,
             restitution: spec.restitution,
         })
@@ -132,7 +140,7 @@ impl ContactModel {
         let f_n = normal::hooke(self.kn, overlap) + damping::dashpot(self.damp, vn);
         let t = n.perp();
         let vt = w.dot(t) + spin;
-        let f_t = tangential::spring_coulomb(self.ks, self.mu, f_n, vt * dt, xi);
+        let f_t = tangential::spring_coulomb(self.ks, self.slip, f_n, vt * dt, xi);
         (t * f_t - n * f_n, f_t)
     }
 }

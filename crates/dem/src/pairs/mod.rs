@@ -11,12 +11,63 @@
 //! is thus summed in an order fixed by the list alone (the contributions of lower units in
 //! colour order, then the disc's own unit in index order), the same bits on any number of
 //! threads.
+//!
+//! On x86-64 processors with AVX-512F the rows of a chunk go through a vector pass
+//! (`avx512.rs`) that evaluates the law eight entries at a time and gives the same bits; the
+//! [`Kernel`] says which pass runs.
+
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 
 use crate::contact::ContactModel;
 use crate::math::Vec2;
 use crate::neighbor::{min_image, ListChunk, CHUNK};
 use crate::particles::Particles;
 use rayon::prelude::*;
+
+/// Which pass evaluates the rows: the scalar one everywhere, or the vector one where the
+/// processor has it. Both give the same bits; only [`Kernel::best`] picks the vector pass, after
+/// checking the processor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Kernel(Pass);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pass {
+    Scalar,
+    #[cfg(target_arch = "x86_64")]
+    Avx512(avx512::Token),
+}
+
+impl Kernel {
+    /// The scalar pass.
+    pub fn scalar() -> Kernel {
+        Kernel(Pass::Scalar)
+    }
+
+    /// The fastest pass this processor runs.
+    pub fn best() -> Kernel {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(token) = avx512::Token::detect() {
+            return Kernel(Pass::Avx512(token));
+        }
+        Kernel(Pass::Scalar)
+    }
+
+    /// The pass's name, for reports: `scalar` or `avx512`.
+    pub fn name(&self) -> &'static str {
+        match self.0 {
+            Pass::Scalar => "scalar",
+            #[cfg(target_arch = "x86_64")]
+            Pass::Avx512(_) => "avx512",
+        }
+    }
+}
+
+impl Default for Kernel {
+    fn default() -> Self {
+        Kernel::best()
+    }
+}
 
 /// Per-chunk outcome of the pair pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -32,9 +83,11 @@ pub struct PairStat {
 /// Overwrite the force and torque of discs `0..n` with the sum of their pair contacts (discs
 /// from `n` on, a deferred tail, have no entries and keep their zero forces).
 /// `stats` receives one entry per chunk (resized as needed; no allocation once warm). Returns
-/// the number of colours (parallel passes) used.
+/// the number of colours (parallel passes) used. `kernel` picks the pass over each chunk's
+/// rows (the same bits either way).
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces(
+    kernel: Kernel,
     p: &mut Particles,
     n: usize,
     lists: &mut [ListChunk],
@@ -46,7 +99,7 @@ pub fn pair_forces(
 ) -> usize {
     let n = n.min(p.n_local);
     let nchunks = n.div_ceil(CHUNK).min(lists.len());
-    stats.clear();
+    // Kept from the previous pass: each chunk's touching count picks its pass (`vector_pays`).
     stats.resize(nchunks, PairStat::default());
     let (unit, colours) = colouring(&lists[..nchunks]);
     // Discs per writer unit and per group (a unit and the units its entries reach).
@@ -90,20 +143,35 @@ pub fn pair_forces(
                 }
                 for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
                     let base = gbase + u * CHUNK;
-                    *stat = chunk_pass(
-                        list,
-                        base,
-                        gbase,
-                        n,
-                        (x, y, vx, vy, omega),
-                        (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]),
-                        model,
-                        (diameter, period, dt),
-                    );
+                    let kin = (x, y, vx, vy, omega);
+                    let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
+                    let geo = (diameter, period, dt);
+                    *stat = match kernel.0 {
+                        #[cfg(target_arch = "x86_64")]
+                        Pass::Avx512(token) if vector_pays(stat.contacts, list.nbr.len()) => {
+                            avx512::chunk_pass(token, list, base, gbase, n, kin, shares, model, geo)
+                        }
+                        _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
+                    };
                 }
             });
     }
     colours.min(nunits)
+}
+
+/// The vector pass runs a chunk when at least this fraction of its entries touched at the
+/// previous pass. Below it the scalar pass is the faster: it skips an entry that does not touch
+/// for the price of a well-predicted branch, where the vector pass evaluates the law and adds
+/// the (zero) result for every entry. Whole b1, 1 thread, pair stage: 0 / 0.1 / 0.25 / 0.4
+/// gave 10.8 / 9.8 / 8.3 / 9.1 s (the scalar pass alone 10.0 s); an upper limit of 0.9 (the
+/// scalar pass for the compacted sand) gave 8.7 s, and on the dense case did not pay either.
+const VECTOR_FROM: f64 = 0.25;
+
+/// Whether a chunk whose `entries` had `touching` touching at the previous pass goes through the
+/// vector pass (either pass gives the same bits).
+#[cfg(target_arch = "x86_64")]
+fn vector_pays(touching: u64, entries: usize) -> bool {
+    entries > 0 && touching as f64 >= VECTOR_FROM * entries as f64
 }
 
 /// Chunks per writer unit and the number of colours. A unit of G chunks whose entries reach at
@@ -174,14 +242,15 @@ fn chunk_pass(
             let r2 = dx * dx + dy * dy;
             if r2 >= d2 {
                 // Only a contact that just ended has history to discard; skip the store for the
-                // many entries that are already zero.
-                if list.xi[e] != 0.0 {
+                // many entries that are already +0 (a −0 is stored over, as the vector pass does).
+                if list.xi[e].to_bits() != 0 {
                     list.xi[e] = 0.0;
                 }
                 continue;
             }
             let r = r2.sqrt();
-            let nrm = Vec2::new(dx / r, dy / r);
+            let inv = 1.0 / r;
+            let nrm = Vec2::new(dx * inv, dy * inv);
             let overlap = diameter - r;
             let w = vi - Vec2::new(vx[j], vy[j]);
             let spin = radius * (wi + omega[j]);
