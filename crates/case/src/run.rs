@@ -229,6 +229,12 @@ impl Run {
         self.pipe.counters
     }
 
+    /// The pair pass the pipeline uses (`scalar`, or `avx512` for the chunks where enough
+    /// entries touch).
+    pub fn kernel(&self) -> dem::pairs::Kernel {
+        self.pipe.kernel
+    }
+
     /// Seconds spent per stage of the step, when the pipeline has a clock.
     pub fn timers(&self) -> dem::StageTimers {
         self.pipe.timers

@@ -61,6 +61,10 @@ pub struct Counters {
     pub mobile_steps: u64,
     /// Sum over force evaluations of the colours of the pair pass (its parallel passes).
     pub colour_steps: u64,
+    /// Sum over force evaluations of the chunks of the pair pass, and of those of them that
+    /// went through the vector pass ([`crate::pairs::Kernel`]).
+    pub chunk_steps: u64,
+    pub vector_chunk_steps: u64,
     /// Rebuilds by what made the list stale, indexed by [`Stale`] (the first cause found).
     pub stale: [u64; Stale::COUNT],
 }
@@ -284,8 +288,10 @@ impl Pipeline {
         let limit = w.max_overlap_fraction * d;
         let mut pairs = 0u64;
         let mut worst = PairStat::default();
+        self.counters.chunk_steps += self.pair_stats.len() as u64;
         for s in &self.pair_stats {
             pairs += s.contacts;
+            self.counters.vector_chunk_steps += s.vector as u64;
             if s.max_overlap > worst.max_overlap {
                 worst = *s;
             }

@@ -110,7 +110,10 @@ pub(super) fn chunk_pass(
     (diameter, period, dt): (f64, Option<f64>, f64),
 ) -> PairStat {
     let radius = 0.5 * diameter;
-    let mut st = PairStat::default();
+    let mut st = PairStat {
+        vector: true,
+        ..PairStat::default()
+    };
     if base >= n {
         return st;
     }

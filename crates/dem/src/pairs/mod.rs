@@ -78,6 +78,8 @@ pub struct PairStat {
     pub at: (u32, u32),
     /// Number of touching pairs.
     pub contacts: u64,
+    /// Whether the chunk went through the vector pass.
+    pub vector: bool,
 }
 
 /// Overwrite the force and torque of discs `0..n` with the sum of their pair contacts (discs
