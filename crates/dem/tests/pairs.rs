@@ -134,7 +134,33 @@ fn bits_after(mut w: World, kernel: pairs::Kernel, steps: usize) -> Vec<u64> {
         .flat_map(|a| a.iter().map(|v| v.to_bits()))
         .collect();
     bits.push(w.impulses.target.to_bits());
+    bits.push(w.peak_overlap.to_bits());
     bits
+}
+
+/// One pair pass over `w` with `kernel`, after a scalar pass that gives each chunk its touching
+/// count (which picks the pass): the chunks' outcomes bar the pass taken.
+fn pass_stats(mut w: World, kernel: pairs::Kernel) -> Vec<(f64, (u32, u32), u64)> {
+    let mut stats = Vec::new();
+    let period = w.walls.lateral.period();
+    let n = w.len();
+    for k in [pairs::Kernel::scalar(), kernel] {
+        pairs::pair_forces(
+            k,
+            &mut w.particles,
+            n,
+            &mut w.neighbors.chunks,
+            &w.pair,
+            D,
+            period,
+            w.dt,
+            &mut stats,
+        );
+    }
+    stats
+        .iter()
+        .map(|s| (s.max_overlap, s.at, s.contacts))
+        .collect()
 }
 
 #[test]
@@ -150,6 +176,13 @@ fn the_vector_pass_gives_the_scalar_passs_bits() {
         300,
     );
     assert!(a == b, "lattice: the passes differ");
+    // Each chunk's largest overlap, where it is and the touching count (the overlap guard's
+    // report), likewise.
+    let mut w = World::new(lattice(1500, 3, 9)).unwrap();
+    Pipeline::new().prepare(&mut w).unwrap();
+    let a = pass_stats(w.clone(), best);
+    assert!(a.iter().all(|s| s.2 > 0), "every chunk touches");
+    assert_eq!(a, pass_stats(w, pairs::Kernel::scalar()));
     // A column striking the target between frictional side walls.
     let (pos, jitter) = random_box(1200, 20.0 * D, 150.0 * D, 20.0, 4);
     let vel: Vec<Vec2> = jitter.iter().map(|u| *u + Vec2::new(0.0, -150.0)).collect();

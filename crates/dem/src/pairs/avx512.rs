@@ -70,8 +70,9 @@ struct Block {
     overlap: [f64; BLK],
     /// Touching bits, eight entries a byte.
     touch: [u8; BLK / 8],
-    /// Touching entries in the block.
+    /// Touching entries in the block, and their largest overlap [m] (0 if none).
     contacts: u32,
+    max_overlap: f64,
 }
 
 impl Block {
@@ -86,6 +87,7 @@ impl Block {
             overlap: [0.0; BLK],
             touch: [0; BLK / 8],
             contacts: 0,
+            max_overlap: 0.0,
         }
     }
 
@@ -159,6 +161,18 @@ pub(super) fn chunk_pass(
                 // checked by `load_block`).
                 unsafe { law(&mut blk, hi - lo, kin, &c) };
                 st.contacts += blk.contacts as u64;
+                // The first entry of the largest overlap, as the scalar pass's strict test in
+                // list order finds it (the entries that do not touch have overlap 0, and the
+                // running maximum starts at 0).
+                if blk.max_overlap > st.max_overlap {
+                    st.max_overlap = blk.max_overlap;
+                    if let Some(q) = blk.overlap[..hi - lo]
+                        .iter()
+                        .position(|&o| o == blk.max_overlap)
+                    {
+                        st.at = (blk.own[q] as u32, blk.nbr[q] as u32);
+                    }
+                }
                 list.xi[lo..hi].copy_from_slice(&blk.xi[..hi - lo]);
             }
             // Without a branch on the touching bit: an entry that does not touch adds +0 (see
@@ -175,12 +189,6 @@ pub(super) fn chunk_pass(
             tq[jl] += rft;
             untouched[jl] &= !touch;
             touching |= touch;
-            // Zero where not touching, so never above the running maximum (which starts at 0).
-            let overlap = blk.overlap[q];
-            if overlap > st.max_overlap {
-                st.max_overlap = overlap;
-                st.at = (i as u32, j as u32);
-            }
         }
         fx[kl] += f.x;
         fy[kl] += f.y;
@@ -258,6 +266,7 @@ unsafe fn law(blk: &mut Block, m: usize, (x, y, vx, vy, omega): Kinematics, c: &
     let one = _mm512_set1_pd(1.0);
     let minus = _mm512_set1_pd(-1.0);
     blk.contacts = 0;
+    let mut largest = _mm512_setzero_pd();
     for v in (0..m).step_by(8) {
         let live: __mmask8 = if m - v >= 8 {
             0xff
@@ -328,9 +337,9 @@ unsafe fn law(blk: &mut Block, m: usize, (x, y, vx, vy, omega): Kinematics, c: &
         _mm512_storeu_pd(blk.fy.as_mut_ptr().add(v), _mm512_maskz_mov_pd(touch, fcy));
         let rft = _mm512_mul_pd(radius, ft);
         _mm512_storeu_pd(blk.rft.as_mut_ptr().add(v), _mm512_maskz_mov_pd(touch, rft));
-        _mm512_storeu_pd(
-            blk.overlap.as_mut_ptr().add(v),
-            _mm512_maskz_mov_pd(touch, overlap),
-        );
+        let overlap = _mm512_maskz_mov_pd(touch, overlap);
+        largest = _mm512_max_pd(overlap, largest);
+        _mm512_storeu_pd(blk.overlap.as_mut_ptr().add(v), overlap);
     }
+    blk.max_overlap = _mm512_reduce_max_pd(largest);
 }
