@@ -93,7 +93,7 @@ fn main() {
             let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {
-                integrate::kick_drift(&mut w.particles, n, 1e-12, 1e-12, 1e-12, fr);
+                integrate::kick_drift(kernel, &mut w.particles, n, 1e-12, 1e-12, 1e-12, fr);
                 integrate::kick(&mut w.particles, n, 1e-12, 1e-12);
             }
             times.push(t.elapsed().as_secs_f64() / (reps * n) as f64 * 1e9);

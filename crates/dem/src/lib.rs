@@ -16,6 +16,7 @@ pub mod math;
 pub mod neighbor;
 pub mod pairs;
 pub mod particles;
+pub mod simd;
 pub mod step;
 mod tail;
 pub mod world;

@@ -150,7 +150,8 @@ impl Pipeline {
         };
         // Discs from `active` on are the tail, when its drift is deferred (tail.rs).
         let active = w.active_end();
-        let drift = integrate::kick_drift(&mut w.particles, active, hm, hi, dt, frontier);
+        let drift =
+            integrate::kick_drift(self.kernel, &mut w.particles, active, hm, hi, dt, frontier);
         if active < w.particles.n_local {
             w.tail_lag += 1;
         }

@@ -1,5 +1,5 @@
 //! The pair pass over one chunk's rows with the contact law eight entries at a time (AVX-512F),
-//! for x86-64 processors that have it ([`Token`]); the same bits as the scalar pass.
+//! for x86-64 processors that have it ([`crate::simd::Token`]); the same bits as the scalar pass.
 //!
 //! The chunk's entries are taken in blocks of [`BLK`]. For each block, one vector pass gathers
 //! both discs' kinematics of eight entries at a time, evaluates the law in every lane (the
@@ -23,22 +23,11 @@ use super::{Kinematics, PairStat, Shares};
 use crate::contact::ContactModel;
 use crate::math::Vec2;
 use crate::neighbor::{ListChunk, CHUNK};
+use crate::simd::Token;
 use std::arch::x86_64::*;
 
 /// Entries per block (a multiple of the eight lanes): the block's buffers, 6 KiB, stay in L1.
 const BLK: usize = 128;
-
-/// Proof that this processor has AVX-512F: only [`Token::detect`] makes one, so the vector pass,
-/// which takes one, cannot run where the instructions are missing.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Token(());
-
-impl Token {
-    /// A token if this processor runs the vector pass.
-    pub fn detect() -> Option<Token> {
-        is_x86_feature_detected!("avx512f").then_some(Token(()))
-    }
-}
 
 /// The law's coefficients and the geometry, as the vector pass needs them.
 #[derive(Clone, Copy)]

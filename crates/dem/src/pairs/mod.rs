@@ -23,51 +23,8 @@ use crate::contact::ContactModel;
 use crate::math::Vec2;
 use crate::neighbor::{min_image, ListChunk, CHUNK};
 use crate::particles::Particles;
+pub use crate::simd::Kernel;
 use rayon::prelude::*;
-
-/// Which pass evaluates the rows: the scalar one everywhere, or the vector one where the
-/// processor has it. Both give the same bits; only [`Kernel::best`] picks the vector pass, after
-/// checking the processor.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Kernel(Pass);
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Pass {
-    Scalar,
-    #[cfg(target_arch = "x86_64")]
-    Avx512(avx512::Token),
-}
-
-impl Kernel {
-    /// The scalar pass.
-    pub fn scalar() -> Kernel {
-        Kernel(Pass::Scalar)
-    }
-
-    /// The fastest pass this processor runs.
-    pub fn best() -> Kernel {
-        #[cfg(target_arch = "x86_64")]
-        if let Some(token) = avx512::Token::detect() {
-            return Kernel(Pass::Avx512(token));
-        }
-        Kernel(Pass::Scalar)
-    }
-
-    /// The pass's name, for reports: `scalar` or `avx512`.
-    pub fn name(&self) -> &'static str {
-        match self.0 {
-            Pass::Scalar => "scalar",
-            #[cfg(target_arch = "x86_64")]
-            Pass::Avx512(_) => "avx512",
-        }
-    }
-}
-
-impl Default for Kernel {
-    fn default() -> Self {
-        Kernel::best()
-    }
-}
 
 /// Per-chunk outcome of the pair pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -148,9 +105,9 @@ pub fn pair_forces(
                     let kin = (x, y, vx, vy, omega);
                     let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
                     let geo = (diameter, period, dt);
-                    *stat = match kernel.0 {
+                    *stat = match kernel.token() {
                         #[cfg(target_arch = "x86_64")]
-                        Pass::Avx512(token) if vector_pays(stat.contacts, list.nbr.len()) => {
+                        Some(token) if vector_pays(stat.contacts, list.nbr.len()) => {
                             avx512::chunk_pass(token, list, base, gbase, n, kin, shares, model, geo)
                         }
                         _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),

@@ -1,8 +1,15 @@
 //! Velocity Verlet for translation and spin (the paper's Newmark-β with β = ½): a half kick and a
 //! drift before the force evaluation, a half kick after it.
+//!
+//! On x86-64 processors with AVX-512F the first half step runs eight discs at a time
+//! (`avx512.rs`, the same bits; [`crate::simd::Kernel`] says which runs).
+
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 
 use crate::neighbor::CHUNK;
 use crate::particles::Particles;
+use crate::simd::Kernel;
 use rayon::prelude::*;
 
 /// Per-chunk outcome of the first half step.
@@ -87,6 +94,31 @@ fn widen(b: [f64; 4], d: [f64; 4]) -> [f64; 4] {
     ]
 }
 
+/// The running outcome of a chunk's first half step: the two boxes, the largest quiet squared
+/// displacement, and whether a disc crossed the frontier or went non-finite.
+struct Lanes {
+    all: [f64; 4],
+    quiet: [f64; 4],
+    quiet_d2: f64,
+    frontier: bool,
+    bad: bool,
+}
+
+impl Lanes {
+    /// Widen the boxes to hold `all` and `quiet`, and the largest quiet squared displacement
+    /// to `q2` (plain comparisons, as for each disc).
+    #[inline(always)]
+    fn widen(&mut self, all: [f64; 4], quiet: [f64; 4], q2: f64) {
+        self.all = widen(self.all, all);
+        self.quiet = widen(self.quiet, quiet);
+        self.quiet_d2 = if q2 > self.quiet_d2 {
+            q2
+        } else {
+            self.quiet_d2
+        };
+    }
+}
+
 fn union(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
     [
         a[0].min(b[0]),
@@ -116,8 +148,10 @@ pub struct Frontier {
 /// tail, see `tail.rs`). Returns the largest squared displacement since the
 /// last rebuild among the non-frozen discs, whether one of them crossed the [`Frontier`], and the
 /// first non-finite disc, if any. Deterministic (max, or and first index do not depend on the
-/// order of reduction).
+/// order of reduction). `kernel` picks the scalar loop or the vector one (the same bits).
+#[allow(clippy::too_many_arguments)]
 pub fn kick_drift(
+    kernel: Kernel,
     p: &mut Particles,
     n: usize,
     half_dt_m: f64,
@@ -163,13 +197,40 @@ pub fn kick_drift(
             let fz = &frozen[lo..lo + len];
             let mb = &mobile[lo..lo + len];
             let mut st = DriftStat::default();
+            let mut acc = Lanes {
+                all: st.disp_box,
+                quiet: st.quiet_box,
+                quiet_d2: 0.0,
+                frontier: false,
+                bad: false,
+            };
+            // The vector loop takes the whole vectors of eight discs, the scalar one the rest.
+            let from = match kernel.token() {
+                #[cfg(target_arch = "x86_64")]
+                Some(token) => {
+                    let mut c = avx512::Chunk {
+                        x: &mut x[..],
+                        y: &mut y[..],
+                        vx: &mut vx[..],
+                        vy: &mut vy[..],
+                        om: &mut om[..],
+                        fx,
+                        fy,
+                        tq,
+                        xr,
+                        yr,
+                        fz,
+                        mb,
+                    };
+                    avx512::kick_drift(token, &mut c, (half_dt_m, half_dt_i, dt), &fr, &mut acc)
+                }
+                _ => 0,
+            };
             // Without a branch per disc: frozen discs widen no box (±∞ instead of their
             // displacement), mobile ones not the quiet box; min and max as plain comparisons (a
             // NaN displacement is reported below, whatever the boxes hold).
-            let (mut all, mut quiet, mut quiet_d2) = (st.disp_box, st.quiet_box, 0.0f64);
-            let (mut frontier, mut bad) = (false, false);
             let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
-            for k in 0..x.len() {
+            for k in from..x.len() {
                 vx[k] += half_dt_m * fx[k];
                 vy[k] += half_dt_m * fy[k];
                 om[k] += half_dt_i * tq[k];
@@ -178,24 +239,30 @@ pub fn kick_drift(
                 let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
                 let d2 = dx * dx + dy * dy;
                 // NaN fails every comparison; ±inf fails `is_finite`.
-                bad |= !d2.is_finite();
+                acc.bad |= !d2.is_finite();
                 let (ex, ey) = (dx - fr.shift.0, dy - fr.shift.1);
                 // Discs within D of the frontier are untouched and fly with the frozen ones: they
                 // may not deviate beyond round-off. The others may stray up to their clearance.
                 let clearance = fr.y_star - yr[k] - fr.reach;
                 let e2 = ex * ex + ey * ey;
-                frontier |=
+                acc.frontier |=
                     !fz[k] & (e2 > fr.tol2) & ((clearance <= 0.0) | (e2 >= clearance * clearance));
                 let d = if fz[k] {
                     [inf, ninf, inf, ninf]
                 } else {
                     [dx, dx, dy, dy]
                 };
-                all = widen(all, d);
-                quiet = widen(quiet, if mb[k] { [inf, ninf, inf, ninf] } else { d });
+                let q = if mb[k] { [inf, ninf, inf, ninf] } else { d };
                 let q2 = if mb[k] | fz[k] { 0.0 } else { d2 };
-                quiet_d2 = if q2 > quiet_d2 { q2 } else { quiet_d2 };
+                acc.widen(d, q, q2);
             }
+            let Lanes {
+                all,
+                quiet,
+                quiet_d2,
+                frontier,
+                bad,
+            } = acc;
             st.disp_box = all;
             st.quiet_box = quiet;
             st.quiet_d2 = quiet_d2;
