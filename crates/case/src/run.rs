@@ -229,9 +229,9 @@ impl Run {
         self.pipe.counters
     }
 
-    /// The pair pass the pipeline uses (`scalar`, or `avx512` for the chunks where enough
-    /// entries touch).
-    pub fn kernel(&self) -> dem::pairs::Kernel {
+    /// The passes the pipeline uses (`scalar`, or `avx512`: the vector drift, and the vector
+    /// pair pass for the chunks where enough entries touch).
+    pub fn kernel(&self) -> dem::Kernel {
         self.pipe.kernel
     }
 

@@ -32,8 +32,8 @@ fn main() {
     };
     let (threads, side) = (arg(1, 1), arg(2, 100));
     let kernel = match std::env::args().nth(3).as_deref() {
-        None | Some("best") => pairs::Kernel::best(),
-        Some("scalar") => pairs::Kernel::scalar(),
+        None | Some("best") => Kernel::best(),
+        Some("scalar") => Kernel::scalar(),
         Some(other) => {
             eprintln!("unknown pass {other:?}: give best or scalar");
             std::process::exit(2);

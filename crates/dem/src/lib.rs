@@ -26,5 +26,6 @@ pub use contact::{ContactModel, ContactSpec};
 pub use error::DemError;
 pub use math::{Vec2, DIM};
 pub use particles::{Disc, Particles};
+pub use simd::Kernel;
 pub use step::{on_pool, Counters, Pipeline, StageTimers, Stale};
 pub use world::{Impulses, Surface, World, WorldSpec};

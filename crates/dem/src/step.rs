@@ -3,8 +3,9 @@
 
 use crate::error::DemError;
 use crate::integrate;
-use crate::pairs::{pair_forces, Kernel, PairStat};
+use crate::pairs::{pair_forces, PairStat};
 use crate::particles::Particles;
+use crate::simd::Kernel;
 use crate::world::World;
 
 /// Run `f` on a worker thread of the rayon pool and return its result. A loop of steps run
@@ -65,7 +66,8 @@ pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
 #[derive(Clone, Debug, Default)]
 pub struct Pipeline {
     pair_stats: Vec<PairStat>,
-    /// The pass over the pair rows (default [`Kernel::best`]; the same bits whichever runs).
+    /// The passes of the pair forces and the drift (default [`Kernel::best`]; the same bits
+    /// whichever run).
     pub kernel: Kernel,
     /// Work counters (rebuilds are also counted in the neighbour list).
     pub counters: Counters,
@@ -104,9 +106,9 @@ pub struct Counters {
     pub mobile_steps: u64,
     /// Sum over force evaluations of the colours of the pair pass (its parallel passes).
     pub colour_steps: u64,
-    /// Sum over force evaluations of the chunks of the pair pass, and of those of them that
-    /// went through the vector pass ([`crate::pairs::Kernel`]).
+    /// Sum over force evaluations of the chunks of the pair pass.
     pub chunk_steps: u64,
+    /// The same over the chunks that went through the vector pass ([`Kernel`]).
     pub vector_chunk_steps: u64,
     /// Rebuilds by what made the list stale, indexed by [`Stale`] (the first cause found).
     pub stale: [u64; Stale::COUNT],

@@ -122,7 +122,7 @@ fn pair_forces_are_the_same_bits_on_one_and_two_threads() {
 }
 
 /// The state after `steps` steps of `w` with the pair pass `kernel`, as bits.
-fn bits_after(mut w: World, kernel: pairs::Kernel, steps: usize) -> Vec<u64> {
+fn bits_after(mut w: World, kernel: Kernel, steps: usize) -> Vec<u64> {
     let mut pipe = Pipeline::new();
     pipe.kernel = kernel;
     for _ in 0..steps {
@@ -140,11 +140,11 @@ fn bits_after(mut w: World, kernel: pairs::Kernel, steps: usize) -> Vec<u64> {
 
 /// One pair pass over `w` with `kernel`, after a scalar pass that gives each chunk its touching
 /// count (which picks the pass): the chunks' outcomes bar the pass taken.
-fn pass_stats(mut w: World, kernel: pairs::Kernel) -> Vec<(f64, (u32, u32), u64)> {
+fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
     let mut stats = Vec::new();
     let period = w.walls.lateral.period();
     let n = w.len();
-    for k in [pairs::Kernel::scalar(), kernel] {
+    for k in [Kernel::scalar(), kernel] {
         pairs::pair_forces(
             k,
             &mut w.particles,
@@ -165,14 +165,14 @@ fn pass_stats(mut w: World, kernel: pairs::Kernel) -> Vec<(f64, (u32, u32), u64)
 
 #[test]
 fn the_vector_pass_gives_the_scalar_passs_bits() {
-    let best = pairs::Kernel::best();
+    let best = Kernel::best();
     // Without AVX-512 both runs take the scalar pass (and this only checks it is repeatable).
     eprintln!("best pass on this processor: {}", best.name());
     // A periodic lattice whose rows reach several chunks ahead, jostled into sliding contacts.
     let a = bits_after(World::new(lattice(1500, 3, 9)).unwrap(), best, 300);
     let b = bits_after(
         World::new(lattice(1500, 3, 9)).unwrap(),
-        pairs::Kernel::scalar(),
+        Kernel::scalar(),
         300,
     );
     assert!(a == b, "lattice: the passes differ");
@@ -182,13 +182,13 @@ fn the_vector_pass_gives_the_scalar_passs_bits() {
     Pipeline::new().prepare(&mut w).unwrap();
     let a = pass_stats(w.clone(), best);
     assert!(a.iter().all(|s| s.2 > 0), "every chunk touches");
-    assert_eq!(a, pass_stats(w, pairs::Kernel::scalar()));
+    assert_eq!(a, pass_stats(w, Kernel::scalar()));
     // A column striking the target between frictional side walls.
     let (pos, jitter) = random_box(1200, 20.0 * D, 150.0 * D, 20.0, 4);
     let vel: Vec<Vec2> = jitter.iter().map(|u| *u + Vec2::new(0.0, -150.0)).collect();
     let walls = Lateral::Walls { width: 20.0 * D };
     let column = || World::new(spec(pos.clone(), vel.clone(), 0.8, 0.7, walls)).unwrap();
     let a = bits_after(column(), best, 3000);
-    let b = bits_after(column(), pairs::Kernel::scalar(), 3000);
+    let b = bits_after(column(), Kernel::scalar(), 3000);
     assert!(a == b, "column: the passes differ");
 }

@@ -105,6 +105,15 @@ struct Lanes {
 }
 
 impl Lanes {
+    /// Nothing seen yet.
+    const EMPTY: Lanes = Lanes {
+        all: EMPTY_BOX,
+        quiet: EMPTY_BOX,
+        quiet_d2: 0.0,
+        frontier: false,
+        bad: false,
+    };
+
     /// Widen the boxes to hold `all` and `quiet`, and the largest quiet squared displacement
     /// to `q2` (plain comparisons, as for each disc).
     #[inline(always)]
@@ -196,14 +205,7 @@ pub fn kick_drift(
             let (xr, yr) = (&x_ref[lo..lo + len], &y_ref[lo..lo + len]);
             let fz = &frozen[lo..lo + len];
             let mb = &mobile[lo..lo + len];
-            let mut st = DriftStat::default();
-            let mut acc = Lanes {
-                all: st.disp_box,
-                quiet: st.quiet_box,
-                quiet_d2: 0.0,
-                frontier: false,
-                bad: false,
-            };
+            let mut acc = Lanes::EMPTY;
             // The vector loop takes the whole vectors of eight discs, the scalar one the rest.
             let from = match kernel.token() {
                 #[cfg(target_arch = "x86_64")]
@@ -256,26 +258,23 @@ pub fn kick_drift(
                 let q2 = if mb[k] | fz[k] { 0.0 } else { d2 };
                 acc.widen(d, q, q2);
             }
-            let Lanes {
-                all,
-                quiet,
-                quiet_d2,
-                frontier,
-                bad,
-            } = acc;
-            st.disp_box = all;
-            st.quiet_box = quiet;
-            st.quiet_d2 = quiet_d2;
-            st.frontier = frontier;
-            if bad {
-                st.non_finite = (0..x.len())
+            let non_finite = if acc.bad {
+                (0..x.len())
                     .find(|&k| {
                         let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
                         !(dx * dx + dy * dy).is_finite()
                     })
-                    .map(|k| lo + k);
+                    .map(|k| lo + k)
+            } else {
+                None
+            };
+            DriftStat {
+                disp_box: acc.all,
+                quiet_box: acc.quiet,
+                quiet_d2: acc.quiet_d2,
+                non_finite,
+                frontier: acc.frontier,
             }
-            st
         })
         .reduce(DriftStat::default, |a, b| DriftStat {
             disp_box: union(a.disp_box, b.disp_box),

@@ -59,9 +59,10 @@ impl NeighborList {
     }
 
     /// The span of a partial rebuild of discs `0..n` (`n` the rebuild's limit: the tail is
-    /// synced and the discs that leave it are included; `period` the lateral period): the discs from the chunk of the first one that is mobile, frozen, or has moved
-    /// more than [`PARTIAL_MOVED`] × skin since its reference position are reset; the rows
-    /// below are kept as far as
+    /// synced and the discs that leave it are included; `period` the lateral period): the
+    /// discs from the chunk of the first one that is mobile, frozen, or has moved more than
+    /// [`PARTIAL_MOVED`] × skin since its reference position are reset; the rows below are
+    /// kept as far as
     /// - their entries reach no reset disc (the discs they list keep their references and
     ///   classes), and
     /// - every reset disc lies, now, at least D + s_m above every kept disc's reference (so no

@@ -14,7 +14,7 @@
 //!
 //! On x86-64 processors with AVX-512F the rows of a chunk go through a vector pass
 //! (`avx512.rs`) that evaluates the law eight entries at a time and gives the same bits; the
-//! [`Kernel`] says which pass runs.
+//! [`crate::simd::Kernel`] says which pass runs.
 
 #[cfg(target_arch = "x86_64")]
 mod avx512;
@@ -23,7 +23,7 @@ use crate::contact::ContactModel;
 use crate::math::Vec2;
 use crate::neighbor::{min_image, ListChunk, CHUNK};
 use crate::particles::Particles;
-pub use crate::simd::Kernel;
+use crate::simd::Kernel;
 use rayon::prelude::*;
 
 /// Per-chunk outcome of the pair pass.
