@@ -52,7 +52,12 @@ fn main() {
     let n = w.len();
     let mut stats = Vec::new();
     let period = w.walls.lateral.period();
-    pool.install(|| {
+    pool.install(|| dem::on_pool(|| {
+        // Each thread its run of chunks, by the step's own estimate (after one pass, so that
+        // it knows the touching counts).
+        let mut cuts = dem::team::Cuts::default();
+        let costs = || pairs::chunk_costs(kernel, &w.neighbors.chunks, &stats, n);
+        cuts.balance(costs(), dem::team::members());
         let mut times = Vec::new();
         for _ in 0..15 {
             let reps = scale(400);
@@ -67,6 +72,7 @@ fn main() {
                     D,
                     period,
                     w.dt,
+                    &cuts,
                     &mut stats,
                 );
             }
@@ -93,8 +99,8 @@ fn main() {
             let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {
-                integrate::kick_drift(kernel, &mut w.particles, n, 1e-12, 1e-12, 1e-12, fr);
-                integrate::kick(&mut w.particles, n, 1e-12, 1e-12);
+                integrate::kick_drift(kernel, &mut w.particles, n, &cuts, 1e-12, 1e-12, 1e-12, fr);
+                integrate::kick(&mut w.particles, n, &cuts, 1e-12, 1e-12);
             }
             times.push(t.elapsed().as_secs_f64() / (reps * n) as f64 * 1e9);
         }
@@ -117,5 +123,5 @@ fn main() {
             times[0] / n as f64,
             times[7] / n as f64
         );
-    });
+    }));
 }

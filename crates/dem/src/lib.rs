@@ -19,6 +19,7 @@ pub mod particles;
 pub mod simd;
 pub mod step;
 mod tail;
+pub mod team;
 pub mod world;
 
 pub use boundary::{Lateral, Target, TargetKind};
@@ -27,5 +28,6 @@ pub use error::DemError;
 pub use math::{Vec2, DIM};
 pub use particles::{Disc, Particles};
 pub use simd::Kernel;
-pub use step::{on_pool, Counters, Pipeline, StageTimers, Stale};
+pub use step::{Counters, Pipeline, StageTimers, Stale};
+pub use team::on_pool;
 pub use world::{Impulses, Surface, World, WorldSpec};

@@ -3,69 +3,18 @@
 
 use crate::error::DemError;
 use crate::integrate;
-use crate::pairs::{pair_forces, PairStat};
+use crate::pairs::{chunk_costs, pair_forces, PairStat};
 use crate::particles::Particles;
 use crate::simd::Kernel;
+use crate::team::{self, Cuts};
 use crate::world::World;
-
-/// Run `f` on a worker thread of the rayon pool and return its result. A loop of steps run
-/// through this starts each parallel loop of the step from inside the pool instead of handing it
-/// over from an outside thread and waiting (a cross-thread wake-up per loop, several loops per
-/// step). Measured on case B1, 8,000 steps: 1 thread 16.1 -> 13.4 s, 2 threads 9.9 -> 9.4 s.
-///
-/// While `f` runs, every other worker of the pool is kept awake looking for work
-/// (`rayon::yield_now`, which runs the parallel loops' pieces as they appear) instead of going to
-/// sleep between loops: a step has several parallel loops with serial work between them, and on
-/// a VM waking a sleeping worker can cost as much as a loop (b1, 8,000 steps, 2 threads: 4.17
-/// s, more than the 2.89 s of 1 thread, on a VM whose two vCPUs run two 1-thread runs at once in
-/// 3.47 and 3.81 s). The idle workers therefore use their CPUs fully, as MPI ranks polling do.
-/// Results are unchanged (the same fixed chunks, reduced in the same order).
-pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
-    use std::cell::Cell;
-    use std::sync::atomic::{AtomicBool, Ordering};
-    thread_local! {
-        /// Whether this worker is running the body of an `on_pool` (its own loop of steps, or,
-        /// nested in a helper, another one's).
-        static IN_BODY: Cell<bool> = const { Cell::new(false) };
-    }
-    /// On drop: tells the helpers to stop (so that a panic in `f` does not leave them spinning
-    /// and the scope waiting for them) and restores the worker's flag.
-    struct Done<'a>(&'a AtomicBool, bool);
-    impl Drop for Done<'_> {
-        fn drop(&mut self) {
-            self.0.store(true, Ordering::Release);
-            IN_BODY.set(self.1);
-        }
-    }
-    let stop = AtomicBool::new(false);
-    let mut out = None;
-    rayon::scope(|s| {
-        let _done = Done(&stop, IN_BODY.replace(true));
-        let stop = &stop;
-        for _ in 1..rayon::current_num_threads() {
-            s.spawn(move |_| {
-                // Only a worker outside every body helps: one inside a body (waiting in a join
-                // of its loop of steps) must return to it, or that loop, and any other one
-                // waiting on it, could never finish.
-                if IN_BODY.get() {
-                    return;
-                }
-                while !stop.load(Ordering::Acquire) {
-                    if rayon::yield_now() != Some(rayon::Yield::Executed) {
-                        std::hint::spin_loop();
-                    }
-                }
-            });
-        }
-        out = Some(f());
-    });
-    out.expect("rayon::scope runs its body")
-}
 
 /// Scratch buffers of the step; holds no simulation state.
 #[derive(Clone, Debug, Default)]
 pub struct Pipeline {
     pair_stats: Vec<PairStat>,
+    /// Each thread's run of chunks in the step's loops (set at each force evaluation).
+    cuts: Cuts,
     /// The passes of the pair forces and the drift (default [`Kernel::best`]; the same bits
     /// whichever run).
     pub kernel: Kernel,
@@ -195,8 +144,16 @@ impl Pipeline {
         };
         // Discs from `active` on are the tail, when its drift is deferred (tail.rs).
         let active = w.active_end();
-        let drift =
-            integrate::kick_drift(self.kernel, &mut w.particles, active, hm, hi, dt, frontier);
+        let drift = integrate::kick_drift(
+            self.kernel,
+            &mut w.particles,
+            active,
+            &self.cuts,
+            hm,
+            hi,
+            dt,
+            frontier,
+        );
         if active < w.particles.n_local {
             w.tail_lag += 1;
         }
@@ -233,7 +190,7 @@ impl Pipeline {
 
         // 4. Half kick with the new forces.
         let active = w.active_end();
-        integrate::kick(&mut w.particles, active, hm, hi);
+        integrate::kick(&mut w.particles, active, &self.cuts, hm, hi);
         let t4 = self.tick();
         self.timers.integrate += (t1 - t0) + (t4 - t3);
         self.timers.neighbor += t2 - t1;
@@ -311,6 +268,8 @@ impl Pipeline {
         let period = w.walls.lateral.period();
         let t0 = self.tick();
         let active = w.active_end();
+        let costs = chunk_costs(self.kernel, &w.neighbors.chunks, &self.pair_stats, active);
+        self.cuts.balance(costs, team::members());
         let colours = pair_forces(
             self.kernel,
             &mut w.particles,
@@ -320,6 +279,7 @@ impl Pipeline {
             d,
             period,
             w.dt,
+            &self.cuts,
             &mut self.pair_stats,
         );
         self.counters.colour_steps += colours as u64;

@@ -96,29 +96,34 @@ fn pair_forces_match_brute_force_with_entries_several_chunks_ahead() {
 }
 
 #[test]
-fn pair_forces_are_the_same_bits_on_one_and_two_threads() {
+fn pair_forces_are_the_same_bits_on_one_two_and_three_threads() {
+    // Through `on_pool`, as a run steps: the pool's threads form a team, each taking its own run
+    // of chunks in every loop of the step.
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
         pool.install(|| {
-            let mut w = World::new(lattice(1500, 3, 9)).unwrap();
-            let mut pipe = Pipeline::new();
-            for _ in 0..200 {
-                pipe.step(&mut w).unwrap();
-            }
-            let p = &w.particles;
-            let bits: Vec<u64> = [&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.tq]
-                .iter()
-                .flat_map(|a| a.iter().map(|v| v.to_bits()))
-                .collect();
-            (bits, w.neighbors.builds)
+            dem::on_pool(|| {
+                let mut w = World::new(lattice(1500, 3, 9)).unwrap();
+                let mut pipe = Pipeline::new();
+                for _ in 0..200 {
+                    pipe.step(&mut w).unwrap();
+                }
+                let p = &w.particles;
+                let bits: Vec<u64> = [&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.tq]
+                    .iter()
+                    .flat_map(|a| a.iter().map(|v| v.to_bits()))
+                    .collect();
+                (bits, w.neighbors.builds)
+            })
         })
     };
     let (a, builds) = run(1);
     assert!(builds > 1, "{builds} rebuilds");
     assert_eq!(a, run(2).0);
+    assert_eq!(a, run(3).0);
 }
 
 /// The state after `steps` steps of `w` with the pair pass `kernel`, as bits.
@@ -154,6 +159,7 @@ fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
             D,
             period,
             w.dt,
+            &dem::team::Cuts::default(),
             &mut stats,
         );
     }

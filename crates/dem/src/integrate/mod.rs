@@ -10,7 +10,7 @@ mod avx512;
 use crate::neighbor::CHUNK;
 use crate::particles::Particles;
 use crate::simd::Kernel;
-use rayon::prelude::*;
+use crate::team::{self, Cuts};
 
 /// Per-chunk outcome of the first half step.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -163,6 +163,7 @@ pub fn kick_drift(
     kernel: Kernel,
     p: &mut Particles,
     n: usize,
+    cuts: &Cuts,
     half_dt_m: f64,
     half_dt_i: f64,
     dt: f64,
@@ -184,15 +185,28 @@ pub fn kick_drift(
         mobile,
         ..
     } = p;
-    x[..n]
-        .par_chunks_mut(CHUNK)
-        .zip(y[..n].par_chunks_mut(CHUNK))
-        .zip(vx[..n].par_chunks_mut(CHUNK))
-        .zip(vy[..n].par_chunks_mut(CHUNK))
-        .zip(omega[..n].par_chunks_mut(CHUNK))
-        .enumerate()
-        .map(|(c, ((((x, y), vx), vy), om))| {
-            let lo = c * CHUNK;
+    let ranges = member_ranges(cuts, n);
+    let parts: Vec<_> = team::split(&mut x[..n], &ranges)
+        .into_iter()
+        .zip(team::split(&mut y[..n], &ranges))
+        .zip(team::split(&mut vx[..n], &ranges))
+        .zip(team::split(&mut vy[..n], &ranges))
+        .zip(team::split(&mut omega[..n], &ranges))
+        .zip(ranges.iter().map(|r| r.start))
+        .collect();
+    let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
+    let (x_ref, y_ref, frozen, mobile) = (&x_ref[..], &y_ref[..], &frozen[..], &mobile[..]);
+    let per_member = team::run(parts, |(((((x, y), vx), vy), omega), start)| {
+        let mut stat = DriftStat::default();
+        for (k, ((((x, y), vx), vy), om)) in x
+            .chunks_mut(CHUNK)
+            .zip(y.chunks_mut(CHUNK))
+            .zip(vx.chunks_mut(CHUNK))
+            .zip(vy.chunks_mut(CHUNK))
+            .zip(omega.chunks_mut(CHUNK))
+            .enumerate()
+        {
+            let lo = start + k * CHUNK;
             // Every slice of one length, so that no access in the loop needs a bounds check.
             let len = x.len();
             let (y, vx, vy, om) = (
@@ -268,28 +282,52 @@ pub fn kick_drift(
             } else {
                 None
             };
-            DriftStat {
-                disp_box: acc.all,
-                quiet_box: acc.quiet,
-                quiet_d2: acc.quiet_d2,
-                non_finite,
-                frontier: acc.frontier,
-            }
-        })
-        .reduce(DriftStat::default, |a, b| DriftStat {
-            disp_box: union(a.disp_box, b.disp_box),
-            quiet_box: union(a.quiet_box, b.quiet_box),
-            quiet_d2: a.quiet_d2.max(b.quiet_d2),
-            frontier: a.frontier || b.frontier,
-            non_finite: match (a.non_finite, b.non_finite) {
-                (Some(i), Some(j)) => Some(i.min(j)),
-                (i, j) => i.or(j),
-            },
-        })
+            stat = merge(
+                stat,
+                DriftStat {
+                    disp_box: acc.all,
+                    quiet_box: acc.quiet,
+                    quiet_d2: acc.quiet_d2,
+                    non_finite,
+                    frontier: acc.frontier,
+                },
+            );
+        }
+        stat
+    });
+    per_member.into_iter().fold(DriftStat::default(), merge)
 }
 
-/// Second half kick: v += ½Δt·F/m, ω += ½Δt·τ/I, for discs `0..n`.
-pub fn kick(p: &mut Particles, n: usize, half_dt_m: f64, half_dt_i: f64) {
+/// The outcome of two runs of discs together (min, max, or and first index: the same whatever
+/// the order).
+fn merge(a: DriftStat, b: DriftStat) -> DriftStat {
+    DriftStat {
+        disp_box: union(a.disp_box, b.disp_box),
+        quiet_box: union(a.quiet_box, b.quiet_box),
+        quiet_d2: a.quiet_d2.max(b.quiet_d2),
+        frontier: a.frontier || b.frontier,
+        non_finite: match (a.non_finite, b.non_finite) {
+            (Some(i), Some(j)) => Some(i.min(j)),
+            (i, j) => i.or(j),
+        },
+    }
+}
+
+/// Each member's discs among `0..n`: its chunks of the cut (whole chunks, so that every chunk
+/// is the same run of discs whoever takes it).
+fn member_ranges(cuts: &Cuts, n: usize) -> Vec<std::ops::Range<usize>> {
+    let nchunks = n.div_ceil(CHUNK);
+    (0..cuts.members())
+        .map(|t| {
+            let c = cuts.chunks(t, nchunks);
+            (c.start * CHUNK).min(n)..(c.end * CHUNK).min(n)
+        })
+        .collect()
+}
+
+/// Second half kick: v += ½Δt·F/m, ω += ½Δt·τ/I, for discs `0..n`, each member of the team
+/// its discs of `cuts`.
+pub fn kick(p: &mut Particles, n: usize, cuts: &Cuts, half_dt_m: f64, half_dt_i: f64) {
     let n = n.min(p.n_local);
     let Particles {
         vx,
@@ -300,20 +338,23 @@ pub fn kick(p: &mut Particles, n: usize, half_dt_m: f64, half_dt_i: f64) {
         tq,
         ..
     } = p;
-    vx[..n]
-        .par_chunks_mut(CHUNK)
-        .zip(vy[..n].par_chunks_mut(CHUNK))
-        .zip(omega[..n].par_chunks_mut(CHUNK))
-        .enumerate()
-        .for_each(|(c, ((vx, vy), om))| {
-            let (lo, len) = (c * CHUNK, vx.len());
-            // Every slice of one length: no bounds check in the loop, which vectorises.
-            let (vy, om) = (&mut vy[..len], &mut om[..len]);
-            let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
-            for k in 0..len {
-                vx[k] += half_dt_m * fx[k];
-                vy[k] += half_dt_m * fy[k];
-                om[k] += half_dt_i * tq[k];
-            }
-        });
+    let ranges = member_ranges(cuts, n);
+    let parts: Vec<_> = team::split(&mut vx[..n], &ranges)
+        .into_iter()
+        .zip(team::split(&mut vy[..n], &ranges))
+        .zip(team::split(&mut omega[..n], &ranges))
+        .zip(ranges.iter().map(|r| r.start))
+        .collect();
+    let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
+    team::run(parts, |(((vx, vy), om), lo)| {
+        // Every slice of one length: no bounds check in the loop, which vectorises.
+        let len = vx.len();
+        let (vy, om) = (&mut vy[..len], &mut om[..len]);
+        let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
+        for k in 0..len {
+            vx[k] += half_dt_m * fx[k];
+            vy[k] += half_dt_m * fy[k];
+            om[k] += half_dt_i * tq[k];
+        }
+    });
 }

@@ -24,7 +24,7 @@ use crate::math::Vec2;
 use crate::neighbor::{min_image, ListChunk, CHUNK};
 use crate::particles::Particles;
 use crate::simd::Kernel;
-use rayon::prelude::*;
+use crate::team::{self, Cuts};
 
 /// Per-chunk outcome of the pair pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -54,6 +54,7 @@ pub fn pair_forces(
     diameter: f64,
     period: Option<f64>,
     dt: f64,
+    cuts: &Cuts,
     stats: &mut Vec<PairStat>,
 ) -> usize {
     let n = n.min(p.n_local);
@@ -79,41 +80,90 @@ pub fn pair_forces(
     } = p;
     let (x, y, vx, vy, omega) = (&x[..], &y[..], &vx[..], &vy[..], &omega[..]);
     for colour in 0..colours.min(nunits) {
-        // Group g holds unit u = colour + g·colours (the writer) and the units it reaches.
+        // Group g holds unit u = colour + g·colours (the writer) and the units it reaches: its
+        // shares are discs lo + g·span .. lo + (g + 1)·span, lo the unit's first disc.
         let lo = colour * unit_len;
-        lists[..nchunks]
-            .par_chunks_mut(unit)
-            .skip(colour)
-            .step_by(colours)
-            .zip(fx[lo..n].par_chunks_mut(span))
-            .zip(fy[lo..n].par_chunks_mut(span))
-            .zip(tq[lo..n].par_chunks_mut(span))
-            .zip(untouched[lo..n].par_chunks_mut(span))
-            .zip(stats.par_chunks_mut(unit).skip(colour).step_by(colours))
-            .enumerate()
-            .for_each(|(g, (((((lists, fx), fy), tq), untouched), stats))| {
-                let gbase = lo + g * span;
-                if colour == 0 {
-                    // No unit has written to this group yet, and none of a later colour will
-                    // before this unit's turn: clear it.
-                    fx.fill(0.0);
-                    fy.fill(0.0);
-                    tq.fill(0.0);
+        let ngroups = (nunits - colour)
+            .div_ceil(colours)
+            .min((n - lo).div_ceil(span));
+        // Each member takes the groups whose writer unit begins in its run of chunks: a
+        // contiguous run of groups, so of shares, lists and stats.
+        let first = |t: usize| {
+            let c0 = cuts.chunks(t, nchunks).start;
+            (0..ngroups)
+                .position(|g| (colour + g * colours) * unit >= c0)
+                .unwrap_or(ngroups)
+        };
+        let groups: Vec<std::ops::Range<usize>> = (0..cuts.members())
+            .map(|t| {
+                let g0 = if t == 0 { 0 } else { first(t) };
+                let g1 = if t + 1 == cuts.members() {
+                    ngroups
+                } else {
+                    first(t + 1)
+                };
+                g0..g1.max(g0)
+            })
+            .collect();
+        let discs: Vec<_> = groups
+            .iter()
+            .map(|g| (lo + g.start * span).min(n)..(lo + g.end * span).min(n))
+            .collect();
+        let units: Vec<_> = groups
+            .iter()
+            .map(|g| {
+                let c = |g: usize| ((colour + g * colours) * unit).min(nchunks);
+                c(g.start)..c(g.end)
+            })
+            .collect();
+        let parts: Vec<_> = team::split(&mut lists[..nchunks], &units)
+            .into_iter()
+            .zip(team::split(&mut stats[..nchunks], &units))
+            .zip(team::split(&mut fx[..n], &discs))
+            .zip(team::split(&mut fy[..n], &discs))
+            .zip(team::split(&mut tq[..n], &discs))
+            .zip(team::split(&mut untouched[..n], &discs))
+            .zip(discs.iter().map(|d| d.start))
+            .collect();
+        team::run(
+            parts,
+            |((((((lists, stats), fx), fy), tq), untouched), start)| {
+                for (g, (((((lists, stats), fx), fy), tq), untouched)) in lists
+                    .chunks_mut(unit)
+                    .step_by(colours)
+                    .zip(stats.chunks_mut(unit).step_by(colours))
+                    .zip(fx.chunks_mut(span))
+                    .zip(fy.chunks_mut(span))
+                    .zip(tq.chunks_mut(span))
+                    .zip(untouched.chunks_mut(span))
+                    .enumerate()
+                {
+                    let gbase = start + g * span;
+                    if colour == 0 {
+                        // No unit has written to this group yet, and none of a later colour will
+                        // before this unit's turn: clear it.
+                        fx.fill(0.0);
+                        fy.fill(0.0);
+                        tq.fill(0.0);
+                    }
+                    for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
+                        let base = gbase + u * CHUNK;
+                        let kin = (x, y, vx, vy, omega);
+                        let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
+                        let geo = (diameter, period, dt);
+                        *stat = match kernel.token() {
+                            #[cfg(target_arch = "x86_64")]
+                            Some(token) if vector_pays(stat.contacts, list.nbr.len()) => {
+                                avx512::chunk_pass(
+                                    token, list, base, gbase, n, kin, shares, model, geo,
+                                )
+                            }
+                            _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
+                        };
+                    }
                 }
-                for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
-                    let base = gbase + u * CHUNK;
-                    let kin = (x, y, vx, vy, omega);
-                    let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
-                    let geo = (diameter, period, dt);
-                    *stat = match kernel.token() {
-                        #[cfg(target_arch = "x86_64")]
-                        Some(token) if vector_pays(stat.contacts, list.nbr.len()) => {
-                            avx512::chunk_pass(token, list, base, gbase, n, kin, shares, model, geo)
-                        }
-                        _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
-                    };
-                }
-            });
+            },
+        );
     }
     colours.min(nunits)
 }
@@ -131,6 +181,37 @@ const VECTOR_FROM: f64 = 0.25;
 #[cfg(target_arch = "x86_64")]
 fn vector_pays(touching: u64, entries: usize) -> bool {
     entries > 0 && touching as f64 >= VECTOR_FROM * entries as f64
+}
+
+/// An estimate of what each of the first `nchunks` chunks costs per step [ns]: the two
+/// integration passes over its discs and its pair pass, by the pass that will take it (from the
+/// touching count of the previous pass, as [`pair_forces`] picks it). Only where the team's
+/// cuts fall depends on it, never a result.
+pub fn chunk_costs<'a>(
+    kernel: Kernel,
+    lists: &'a [ListChunk],
+    stats: &'a [PairStat],
+    n: usize,
+) -> impl Iterator<Item = f64> + Clone + 'a {
+    let nchunks = n.div_ceil(CHUNK).min(lists.len());
+    lists[..nchunks].iter().enumerate().map(move |(c, list)| {
+        let discs = (n - c * CHUNK).min(CHUNK) as f64;
+        let entries = list.nbr.len();
+        let touching = stats.get(c).map_or(0, |s| s.contacts);
+        let vector = match kernel.token() {
+            #[cfg(target_arch = "x86_64")]
+            Some(_) => vector_pays(touching, entries),
+            _ => false,
+        };
+        // ns per disc (the two integration passes), per entry and per touching entry of the
+        // pair passes, roughly as the lattice bench and b1's stage timers give them.
+        let pairs = if vector {
+            4.0 * entries as f64
+        } else {
+            1.5 * entries as f64 + 8.0 * touching as f64
+        };
+        5.0 * discs + pairs
+    })
 }
 
 /// Chunks per writer unit and the number of colours. A unit of G chunks whose entries reach at
