@@ -53,13 +53,20 @@ fn main() {
     let mut stats = Vec::new();
     let period = w.walls.lateral.period();
     pool.install(|| dem::on_pool(|| {
-        // Each thread its run of chunks, by the step's own estimate (after one pass, so that
-        // it knows the touching counts).
+        // The pool's other threads join the team as they start.
+        let wait = Instant::now();
+        while dem::team::members() < threads && wait.elapsed().as_secs_f64() < 1.0 {
+            std::hint::spin_loop();
+        }
+        // Each thread its run of chunks, by the step's own estimate (from the touching counts of
+        // the previous pass, as a step does).
         let mut cuts = dem::team::Cuts::default();
-        let costs = || pairs::chunk_costs(kernel, &w.neighbors.chunks, &stats, n);
-        cuts.balance(costs(), dem::team::members());
         let mut times = Vec::new();
         for _ in 0..15 {
+            cuts.balance(
+                pairs::chunk_costs(kernel, &w.neighbors.chunks, &stats, n),
+                dem::team::members(),
+            );
             let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {

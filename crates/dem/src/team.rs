@@ -204,47 +204,119 @@ fn run_members<'a>(task: &'a (dyn Fn(usize) + Sync + 'a)) {
     }
 }
 
-/// Run `f` on every part, part t on member t mod m of the team (m its members), and return the
-/// results in part order. Panics in `f` reach the caller once every part has run.
-pub fn run<P: Send, R: Send>(parts: Vec<P>, f: impl Fn(P) -> R + Sync) -> Vec<R> {
-    if parts.len() <= 1 {
+/// A member's home run of parts, `lo..hi` packed in one word: the member takes parts from the
+/// front, the others, once out of their own, from the back.
+#[repr(align(128))]
+struct Home(AtomicU64);
+
+impl Home {
+    fn new(r: &Range<usize>) -> Self {
+        Home(AtomicU64::new(pack(r.start, r.end)))
+    }
+
+    /// Parts left.
+    fn left(&self) -> usize {
+        let (lo, hi) = unpack(self.0.load(Ordering::Acquire));
+        hi.saturating_sub(lo)
+    }
+
+    /// Claim the front part (`front`) or the back one; `None` once the run is empty.
+    fn claim(&self, front: bool) -> Option<usize> {
+        let mut v = self.0.load(Ordering::Acquire);
+        loop {
+            let (lo, hi) = unpack(v);
+            if lo >= hi {
+                return None;
+            }
+            let (next, got) = if front {
+                (pack(lo + 1, hi), lo)
+            } else {
+                (pack(lo, hi - 1), hi - 1)
+            };
+            match self
+                .0
+                .compare_exchange_weak(v, next, Ordering::AcqRel, Ordering::Acquire)
+            {
+                Ok(_) => return Some(got),
+                Err(now) => v = now,
+            }
+        }
+    }
+}
+
+fn pack(lo: usize, hi: usize) -> u64 {
+    (lo as u64) | ((hi as u64) << 32)
+}
+
+fn unpack(v: u64) -> (usize, usize) {
+    ((v & 0xffff_ffff) as usize, (v >> 32) as usize)
+}
+
+/// A part and its result, for the one member that claimed its index.
+struct Slot<P, R>(std::cell::UnsafeCell<(Option<P>, Option<R>)>);
+
+// SAFETY: a slot is only reached through `Slot::get` by the member that claimed its index, and
+// every index is claimed at most once (see `run_homed`), so no two threads ever access one
+// slot; P and R are Send, so moving them to that thread and back is sound.
+unsafe impl<P: Send, R: Send> Sync for Slot<P, R> {}
+
+/// Run `f` on every part and return the results in part order. Member t of the team first runs
+/// the parts of its home run `homes[t]` (ascending, disjoint runs covering every part), front
+/// to back; once out of its own it takes what is left of the others', from the back of the
+/// fullest. So while the estimate behind the runs holds, each member keeps its parts from loop
+/// to loop (and their data in its cache); where it does not, only the parts on either side of
+/// where two members meet change hands. Every part runs once, whatever the number of members.
+/// Panics in `f` reach the caller once every part has run.
+pub fn run_homed<P: Send, R: Send>(
+    parts: Vec<P>,
+    homes: &[Range<usize>],
+    f: impl Fn(P) -> R + Sync,
+) -> Vec<R> {
+    let n = parts.len();
+    if n <= 1 || members() == 1 {
         return parts.into_iter().map(f).collect();
     }
-    let n = parts.len();
-    let members = members();
-    let slots: Vec<Mutex<Option<P>>> = parts.into_iter().map(|p| Mutex::new(Some(p))).collect();
-    let out: Vec<Mutex<Option<R>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    assert!(n < u32::MAX as usize, "{n} parts");
+    let runs: Vec<Home> = homes.iter().map(Home::new).collect();
+    assert_eq!(
+        runs.iter().map(Home::left).sum::<usize>(),
+        n,
+        "the home runs must cover every part once"
+    );
+    let slots: Vec<Slot<P, R>> = parts
+        .into_iter()
+        .map(|p| Slot(std::cell::UnsafeCell::new((Some(p), None))))
+        .collect();
+    let work = |i: usize| {
+        // SAFETY: `i` was just claimed by this member, from a home run: the runs are disjoint,
+        // and a claim moves the run's front or back past `i` atomically, so no other claim
+        // returns `i` (see `Slot`'s Sync).
+        let slot = unsafe { &mut *slots[i].0.get() };
+        if let Some(p) = slot.0.take() {
+            slot.1 = Some(f(p));
+        }
+    };
     run_members(&|me| {
-        for t in (me..n).step_by(members) {
-            // Each slot is taken once, by the one member whose index it is congruent to.
-            let part = slots[t].lock().map(|mut s| s.take()).ok().flatten();
-            if let Some(p) = part {
-                let r = f(p);
-                if let Ok(mut o) = out[t].lock() {
-                    *o = Some(r);
-                }
+        if let Some(home) = runs.get(me) {
+            while let Some(i) = home.claim(true) {
+                work(i);
+            }
+        }
+        // Then from the back of whichever run has the most left.
+        while let Some(victim) = runs
+            .iter()
+            .filter(|r| r.left() > 0)
+            .max_by_key(|r| r.left())
+        {
+            if let Some(i) = victim.claim(false) {
+                work(i);
             }
         }
     });
-    out.into_iter()
-        .map(|r| r.into_inner().ok().flatten().expect("every part runs once"))
+    slots
+        .into_iter()
+        .map(|s| s.0.into_inner().1.expect("every part runs once"))
         .collect()
-}
-
-/// The pieces `ranges` of `s` (ascending, disjoint, within `s`; what lies between them is left
-/// out).
-pub fn split<'a, T>(mut s: &'a mut [T], ranges: &[Range<usize>]) -> Vec<&'a mut [T]> {
-    let mut out = Vec::with_capacity(ranges.len());
-    let mut at = 0;
-    for r in ranges {
-        let rest = std::mem::take(&mut s);
-        let (_, rest) = rest.split_at_mut(r.start - at);
-        let (piece, rest) = rest.split_at_mut(r.end - r.start);
-        out.push(piece);
-        s = rest;
-        at = r.end;
-    }
-    out
 }
 
 /// Where the members' runs of chunks begin: member t takes chunks `at[t]..at[t + 1]`, the last
@@ -296,6 +368,13 @@ impl Cuts {
         lo..hi.max(lo)
     }
 
+    /// Every member's chunks among `nchunks` (the home runs of [`run_homed`]).
+    pub fn homes(&self, nchunks: usize) -> Vec<Range<usize>> {
+        (0..self.members())
+            .map(|t| self.chunks(t, nchunks))
+            .collect()
+    }
+
     /// The member that takes chunk `c`.
     pub fn owner(&self, c: usize) -> usize {
         self.at.partition_point(|&a| a <= c).saturating_sub(1)
@@ -327,28 +406,28 @@ mod tests {
     }
 
     #[test]
-    fn split_leaves_the_gaps_out() {
-        let mut v: Vec<u32> = (0..10).collect();
-        let pieces = split(&mut v, &[1..3, 3..3, 5..10]);
-        let got: Vec<Vec<u32>> = pieces.into_iter().map(|p| p.to_vec()).collect();
-        assert_eq!(got, vec![vec![1, 2], vec![], vec![5, 6, 7, 8, 9]]);
-    }
-
-    #[test]
-    fn run_gives_each_part_once_in_order() {
+    fn run_homed_runs_each_part_once_whatever_the_homes() {
         let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(2)
+            .num_threads(3)
             .build()
             .unwrap();
-        for parts in [1usize, 2, 3, 7] {
+        for (parts, homes) in [
+            (1usize, vec![0..1, 1..1]),
+            (5, vec![0..2, 2..5]),
+            (9, vec![0..9, 9..9]),
+            (9, vec![0..0, 0..1, 1..9]),
+            (20, vec![0..3, 3..11, 11..20]),
+        ] {
             let want: Vec<_> = (0..parts).map(|p| p * 10).collect();
-            // Outside a loop of steps (one member), and inside one (up to two).
-            assert_eq!(pool.install(|| run((0..parts).collect(), |p| p * 10)), want);
+            assert_eq!(
+                pool.install(|| run_homed((0..parts).collect(), &homes, |p| p * 10)),
+                want
+            );
             let out = pool.install(|| {
                 on_pool(|| {
                     let mut last = None;
                     for _ in 0..200 {
-                        last = Some(run((0..parts).collect(), |p| p * 10));
+                        last = Some(run_homed((0..parts).collect(), &homes, |p| p * 10));
                     }
                     last
                 })

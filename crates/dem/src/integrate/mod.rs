@@ -185,117 +185,104 @@ pub fn kick_drift(
         mobile,
         ..
     } = p;
-    let ranges = member_ranges(cuts, n);
-    let parts: Vec<_> = team::split(&mut x[..n], &ranges)
-        .into_iter()
-        .zip(team::split(&mut y[..n], &ranges))
-        .zip(team::split(&mut vx[..n], &ranges))
-        .zip(team::split(&mut vy[..n], &ranges))
-        .zip(team::split(&mut omega[..n], &ranges))
-        .zip(ranges.iter().map(|r| r.start))
+    let nchunks = n.div_ceil(CHUNK);
+    let parts: Vec<_> = x[..n]
+        .chunks_mut(CHUNK)
+        .zip(y[..n].chunks_mut(CHUNK))
+        .zip(vx[..n].chunks_mut(CHUNK))
+        .zip(vy[..n].chunks_mut(CHUNK))
+        .zip(omega[..n].chunks_mut(CHUNK))
+        .enumerate()
         .collect();
+    let homes = cuts.homes(nchunks);
     let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
     let (x_ref, y_ref, frozen, mobile) = (&x_ref[..], &y_ref[..], &frozen[..], &mobile[..]);
-    let per_member = team::run(parts, |(((((x, y), vx), vy), omega), start)| {
-        let mut stat = DriftStat::default();
-        for (k, ((((x, y), vx), vy), om)) in x
-            .chunks_mut(CHUNK)
-            .zip(y.chunks_mut(CHUNK))
-            .zip(vx.chunks_mut(CHUNK))
-            .zip(vy.chunks_mut(CHUNK))
-            .zip(omega.chunks_mut(CHUNK))
-            .enumerate()
-        {
-            let lo = start + k * CHUNK;
-            // Every slice of one length, so that no access in the loop needs a bounds check.
-            let len = x.len();
-            let (y, vx, vy, om) = (
-                &mut y[..len],
-                &mut vx[..len],
-                &mut vy[..len],
-                &mut om[..len],
-            );
-            let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
-            let (xr, yr) = (&x_ref[lo..lo + len], &y_ref[lo..lo + len]);
-            let fz = &frozen[lo..lo + len];
-            let mb = &mobile[lo..lo + len];
-            let mut acc = Lanes::EMPTY;
-            // The vector loop takes the whole vectors of eight discs, the scalar one the rest.
-            let from = match kernel.token() {
-                #[cfg(target_arch = "x86_64")]
-                Some(token) => {
-                    let mut c = avx512::Chunk {
-                        x: &mut x[..],
-                        y: &mut y[..],
-                        vx: &mut vx[..],
-                        vy: &mut vy[..],
-                        om: &mut om[..],
-                        fx,
-                        fy,
-                        tq,
-                        xr,
-                        yr,
-                        fz,
-                        mb,
-                    };
-                    avx512::kick_drift(token, &mut c, (half_dt_m, half_dt_i, dt), &fr, &mut acc)
-                }
-                _ => 0,
-            };
-            // Without a branch per disc: frozen discs widen no box (±∞ instead of their
-            // displacement), mobile ones not the quiet box; min and max as plain comparisons (a
-            // NaN displacement is reported below, whatever the boxes hold).
-            let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
-            for k in from..x.len() {
-                vx[k] += half_dt_m * fx[k];
-                vy[k] += half_dt_m * fy[k];
-                om[k] += half_dt_i * tq[k];
-                x[k] += dt * vx[k];
-                y[k] += dt * vy[k];
-                let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
-                let d2 = dx * dx + dy * dy;
-                // NaN fails every comparison; ±inf fails `is_finite`.
-                acc.bad |= !d2.is_finite();
-                let (ex, ey) = (dx - fr.shift.0, dy - fr.shift.1);
-                // Discs within D of the frontier are untouched and fly with the frozen ones: they
-                // may not deviate beyond round-off. The others may stray up to their clearance.
-                let clearance = fr.y_star - yr[k] - fr.reach;
-                let e2 = ex * ex + ey * ey;
-                acc.frontier |=
-                    !fz[k] & (e2 > fr.tol2) & ((clearance <= 0.0) | (e2 >= clearance * clearance));
-                let d = if fz[k] {
-                    [inf, ninf, inf, ninf]
-                } else {
-                    [dx, dx, dy, dy]
+    let per_chunk = team::run_homed(parts, &homes, |(c, ((((x, y), vx), vy), om))| {
+        let lo = c * CHUNK;
+        // Every slice of one length, so that no access in the loop needs a bounds check.
+        let len = x.len();
+        let (y, vx, vy, om) = (
+            &mut y[..len],
+            &mut vx[..len],
+            &mut vy[..len],
+            &mut om[..len],
+        );
+        let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
+        let (xr, yr) = (&x_ref[lo..lo + len], &y_ref[lo..lo + len]);
+        let fz = &frozen[lo..lo + len];
+        let mb = &mobile[lo..lo + len];
+        let mut acc = Lanes::EMPTY;
+        // The vector loop takes the whole vectors of eight discs, the scalar one the rest.
+        let from = match kernel.token() {
+            #[cfg(target_arch = "x86_64")]
+            Some(token) => {
+                let mut c = avx512::Chunk {
+                    x: &mut x[..],
+                    y: &mut y[..],
+                    vx: &mut vx[..],
+                    vy: &mut vy[..],
+                    om: &mut om[..],
+                    fx,
+                    fy,
+                    tq,
+                    xr,
+                    yr,
+                    fz,
+                    mb,
                 };
-                let q = if mb[k] { [inf, ninf, inf, ninf] } else { d };
-                let q2 = if mb[k] | fz[k] { 0.0 } else { d2 };
-                acc.widen(d, q, q2);
+                avx512::kick_drift(token, &mut c, (half_dt_m, half_dt_i, dt), &fr, &mut acc)
             }
-            let non_finite = if acc.bad {
-                (0..x.len())
-                    .find(|&k| {
-                        let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
-                        !(dx * dx + dy * dy).is_finite()
-                    })
-                    .map(|k| lo + k)
+            _ => 0,
+        };
+        // Without a branch per disc: frozen discs widen no box (±∞ instead of their
+        // displacement), mobile ones not the quiet box; min and max as plain comparisons (a
+        // NaN displacement is reported below, whatever the boxes hold).
+        let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in from..x.len() {
+            vx[k] += half_dt_m * fx[k];
+            vy[k] += half_dt_m * fy[k];
+            om[k] += half_dt_i * tq[k];
+            x[k] += dt * vx[k];
+            y[k] += dt * vy[k];
+            let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
+            let d2 = dx * dx + dy * dy;
+            // NaN fails every comparison; ±inf fails `is_finite`.
+            acc.bad |= !d2.is_finite();
+            let (ex, ey) = (dx - fr.shift.0, dy - fr.shift.1);
+            // Discs within D of the frontier are untouched and fly with the frozen ones: they
+            // may not deviate beyond round-off. The others may stray up to their clearance.
+            let clearance = fr.y_star - yr[k] - fr.reach;
+            let e2 = ex * ex + ey * ey;
+            acc.frontier |=
+                !fz[k] & (e2 > fr.tol2) & ((clearance <= 0.0) | (e2 >= clearance * clearance));
+            let d = if fz[k] {
+                [inf, ninf, inf, ninf]
             } else {
-                None
+                [dx, dx, dy, dy]
             };
-            stat = merge(
-                stat,
-                DriftStat {
-                    disp_box: acc.all,
-                    quiet_box: acc.quiet,
-                    quiet_d2: acc.quiet_d2,
-                    non_finite,
-                    frontier: acc.frontier,
-                },
-            );
+            let q = if mb[k] { [inf, ninf, inf, ninf] } else { d };
+            let q2 = if mb[k] | fz[k] { 0.0 } else { d2 };
+            acc.widen(d, q, q2);
         }
-        stat
+        let non_finite = if acc.bad {
+            (0..x.len())
+                .find(|&k| {
+                    let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
+                    !(dx * dx + dy * dy).is_finite()
+                })
+                .map(|k| lo + k)
+        } else {
+            None
+        };
+        DriftStat {
+            disp_box: acc.all,
+            quiet_box: acc.quiet,
+            quiet_d2: acc.quiet_d2,
+            non_finite,
+            frontier: acc.frontier,
+        }
     });
-    per_member.into_iter().fold(DriftStat::default(), merge)
+    per_chunk.into_iter().fold(DriftStat::default(), merge)
 }
 
 /// The outcome of two runs of discs together (min, max, or and first index: the same whatever
@@ -313,18 +300,6 @@ fn merge(a: DriftStat, b: DriftStat) -> DriftStat {
     }
 }
 
-/// Each member's discs among `0..n`: its chunks of the cut (whole chunks, so that every chunk
-/// is the same run of discs whoever takes it).
-fn member_ranges(cuts: &Cuts, n: usize) -> Vec<std::ops::Range<usize>> {
-    let nchunks = n.div_ceil(CHUNK);
-    (0..cuts.members())
-        .map(|t| {
-            let c = cuts.chunks(t, nchunks);
-            (c.start * CHUNK).min(n)..(c.end * CHUNK).min(n)
-        })
-        .collect()
-}
-
 /// Second half kick: v += ½Δt·F/m, ω += ½Δt·τ/I, for discs `0..n`, each member of the team
 /// its discs of `cuts`.
 pub fn kick(p: &mut Particles, n: usize, cuts: &Cuts, half_dt_m: f64, half_dt_i: f64) {
@@ -338,17 +313,17 @@ pub fn kick(p: &mut Particles, n: usize, cuts: &Cuts, half_dt_m: f64, half_dt_i:
         tq,
         ..
     } = p;
-    let ranges = member_ranges(cuts, n);
-    let parts: Vec<_> = team::split(&mut vx[..n], &ranges)
-        .into_iter()
-        .zip(team::split(&mut vy[..n], &ranges))
-        .zip(team::split(&mut omega[..n], &ranges))
-        .zip(ranges.iter().map(|r| r.start))
+    let nchunks = n.div_ceil(CHUNK);
+    let parts: Vec<_> = vx[..n]
+        .chunks_mut(CHUNK)
+        .zip(vy[..n].chunks_mut(CHUNK))
+        .zip(omega[..n].chunks_mut(CHUNK))
+        .enumerate()
         .collect();
     let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
-    team::run(parts, |(((vx, vy), om), lo)| {
+    team::run_homed(parts, &cuts.homes(nchunks), |(c, ((vx, vy), om))| {
         // Every slice of one length: no bounds check in the loop, which vectorises.
-        let len = vx.len();
+        let (lo, len) = (c * CHUNK, vx.len());
         let (vy, om) = (&mut vy[..len], &mut om[..len]);
         let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
         for k in 0..len {

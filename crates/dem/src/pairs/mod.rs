@@ -86,15 +86,15 @@ pub fn pair_forces(
         let ngroups = (nunits - colour)
             .div_ceil(colours)
             .min((n - lo).div_ceil(span));
-        // Each member takes the groups whose writer unit begins in its run of chunks: a
-        // contiguous run of groups, so of shares, lists and stats.
+        // Each member's home: the groups whose writer unit begins in its run of chunks (a
+        // contiguous run of groups; see `team::run_homed`).
         let first = |t: usize| {
             let c0 = cuts.chunks(t, nchunks).start;
             (0..ngroups)
                 .position(|g| (colour + g * colours) * unit >= c0)
                 .unwrap_or(ngroups)
         };
-        let groups: Vec<std::ops::Range<usize>> = (0..cuts.members())
+        let homes: Vec<std::ops::Range<usize>> = (0..cuts.members())
             .map(|t| {
                 let g0 = if t == 0 { 0 } else { first(t) };
                 let g1 = if t + 1 == cuts.members() {
@@ -105,62 +105,43 @@ pub fn pair_forces(
                 g0..g1.max(g0)
             })
             .collect();
-        let discs: Vec<_> = groups
-            .iter()
-            .map(|g| (lo + g.start * span).min(n)..(lo + g.end * span).min(n))
+        // Group g: its writer unit's lists and stats, and its shares.
+        let from = (colour * unit).min(nchunks);
+        let parts: Vec<_> = lists[from..nchunks]
+            .chunks_mut(unit)
+            .step_by(colours)
+            .zip(stats[from..nchunks].chunks_mut(unit).step_by(colours))
+            .zip(fx[lo..n].chunks_mut(span))
+            .zip(fy[lo..n].chunks_mut(span))
+            .zip(tq[lo..n].chunks_mut(span))
+            .zip(untouched[lo..n].chunks_mut(span))
+            .enumerate()
             .collect();
-        let units: Vec<_> = groups
-            .iter()
-            .map(|g| {
-                let c = |g: usize| ((colour + g * colours) * unit).min(nchunks);
-                c(g.start)..c(g.end)
-            })
-            .collect();
-        let parts: Vec<_> = team::split(&mut lists[..nchunks], &units)
-            .into_iter()
-            .zip(team::split(&mut stats[..nchunks], &units))
-            .zip(team::split(&mut fx[..n], &discs))
-            .zip(team::split(&mut fy[..n], &discs))
-            .zip(team::split(&mut tq[..n], &discs))
-            .zip(team::split(&mut untouched[..n], &discs))
-            .zip(discs.iter().map(|d| d.start))
-            .collect();
-        team::run(
+        debug_assert_eq!(parts.len(), ngroups);
+        team::run_homed(
             parts,
-            |((((((lists, stats), fx), fy), tq), untouched), start)| {
-                for (g, (((((lists, stats), fx), fy), tq), untouched)) in lists
-                    .chunks_mut(unit)
-                    .step_by(colours)
-                    .zip(stats.chunks_mut(unit).step_by(colours))
-                    .zip(fx.chunks_mut(span))
-                    .zip(fy.chunks_mut(span))
-                    .zip(tq.chunks_mut(span))
-                    .zip(untouched.chunks_mut(span))
-                    .enumerate()
-                {
-                    let gbase = start + g * span;
-                    if colour == 0 {
-                        // No unit has written to this group yet, and none of a later colour will
-                        // before this unit's turn: clear it.
-                        fx.fill(0.0);
-                        fy.fill(0.0);
-                        tq.fill(0.0);
-                    }
-                    for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
-                        let base = gbase + u * CHUNK;
-                        let kin = (x, y, vx, vy, omega);
-                        let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
-                        let geo = (diameter, period, dt);
-                        *stat = match kernel.token() {
-                            #[cfg(target_arch = "x86_64")]
-                            Some(token) if vector_pays(stat.contacts, list.nbr.len()) => {
-                                avx512::chunk_pass(
-                                    token, list, base, gbase, n, kin, shares, model, geo,
-                                )
-                            }
-                            _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
-                        };
-                    }
+            &homes,
+            |(g, (((((lists, stats), fx), fy), tq), untouched))| {
+                let gbase = lo + g * span;
+                if colour == 0 {
+                    // No unit has written to this group yet, and none of a later colour will
+                    // before this unit's turn: clear it.
+                    fx.fill(0.0);
+                    fy.fill(0.0);
+                    tq.fill(0.0);
+                }
+                for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
+                    let base = gbase + u * CHUNK;
+                    let kin = (x, y, vx, vy, omega);
+                    let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
+                    let geo = (diameter, period, dt);
+                    *stat = match kernel.token() {
+                        #[cfg(target_arch = "x86_64")]
+                        Some(token) if vector_pays(stat.contacts, list.nbr.len()) => {
+                            avx512::chunk_pass(token, list, base, gbase, n, kin, shares, model, geo)
+                        }
+                        _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
+                    };
                 }
             },
         );
