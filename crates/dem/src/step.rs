@@ -248,6 +248,7 @@ impl Pipeline {
             limit,
             motion,
             span,
+            &self.cuts,
         )?;
         w.settle_tail(limit, sorts);
         check_escape(w)?;

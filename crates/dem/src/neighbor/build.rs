@@ -17,7 +17,7 @@
 use super::{min_image, Grid, ListChunk, NeighborList, CHUNK};
 use crate::contact::history;
 use crate::particles::Particles;
-use rayon::prelude::*;
+use crate::team::{self, Cuts};
 
 /// Class of a disc in the cell-ordered scratch (quiet < mobile < frozen, so "accept up to
 /// class c" is one comparison).
@@ -162,6 +162,7 @@ impl NeighborList {
         n: usize,
         sorted: bool,
         skin_m: f64,
+        cuts: &Cuts,
     ) {
         let n_all = p.n_local;
         let nchunks = n_all.div_ceil(CHUNK);
@@ -204,110 +205,115 @@ impl NeighborList {
         let period = g.period.unwrap_or(f64::INFINITY);
         // Rows of the main grid that have cell runs (see `bin`).
         let rows = (0, (cell_start.len() - 1) / g.nx - 1);
-        self.chunks[kept..]
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                let c = kept + c;
-                let lo = c * CHUNK;
-                let hi = (lo + CHUNK).min(n_all);
-                chunk.start.clear();
-                chunk.nbr.clear();
-                chunk.xi.clear();
-                if lo >= n {
-                    // All in the tail: no entries.
-                    chunk.start.resize(hi - lo + 1, 0);
-                    chunk.reach = 0;
-                    return;
-                }
-                chunk.start.push(0);
-                for i in lo..hi {
-                    if i >= n || frozen[i] {
-                        chunk.start.push(chunk.nbr.len() as u32);
-                        continue;
-                    }
-                    let (xi, yi) = (x[i], y[i]);
-                    let old_i = old_index(i);
-                    // The cell binned for this disc (indexed by its index at binning time).
-                    let cell = cell_of[old_i - kept * CHUNK] as usize;
-                    let (cx, cy) = (cell % g.nx, cell / g.nx);
-                    let contacts = if sorted {
-                        old_contacts.of(old_i)
-                    } else {
-                        history::Row::direct(old_list, i)
-                    };
-                    // Candidates of slots a..b of `src` closer than sqrt(cut2) and of class at
-                    // most `max_class`, in blocks of BLOCK: the distance test writes each
-                    // candidate's slot and advances the count by the test's outcome (no branch to
-                    // mispredict on the ~1 in 3 that pass), then the hits are listed in slot
-                    // order, so the list is the same as a branchy scan's.
-                    let scan = |src: &Source,
-                                a: usize,
-                                b: usize,
-                                cut2: f64,
-                                max_class: u8,
-                                chunk: &mut ListChunk| {
-                        const BLOCK: usize = 32;
-                        let mut hits = [0u32; BLOCK];
-                        let (xr, yr, cr) = (&src.x[a..b], &src.y[a..b], &src.class[a..b]);
-                        for base in (0..xr.len()).step_by(BLOCK) {
-                            let end = (base + BLOCK).min(xr.len());
-                            let mut cnt = 0usize;
-                            for ((k, (&xk, &yk)), &ck) in (base..end)
-                                .zip(xr[base..end].iter().zip(&yr[base..end]))
-                                .zip(&cr[base..end])
-                            {
-                                // An infinite period leaves ddx as it is.
-                                let ddx = min_image(xk - xi, period);
-                                let ddy = yk - yi;
-                                let hit = (ddx * ddx + ddy * ddy < cut2) & (ck <= max_class);
-                                hits[cnt % BLOCK] = (a + k) as u32;
-                                cnt += hit as usize;
-                            }
-                            for &k in &hits[..cnt] {
-                                let j = src.map.map_or(k as usize, |m| m[k as usize] as usize);
-                                if j <= i {
-                                    continue;
-                                }
-                                chunk.nbr.push(j as u32);
-                                let key = if sorted { id[j] } else { j as u32 };
-                                chunk.xi.push(contacts.get(key));
-                            }
-                        }
-                    };
-                    // Rows cy − r ..= cy + r within rows lo..=hi of a grid whose cell runs are
-                    // `starts` (relative to row `lo`).
-                    let scan_grid = |src: &Source,
-                                     starts: &[u32],
-                                     (row_lo, row_hi): (usize, usize),
-                                     r: usize,
-                                     cut2: f64,
-                                     max_class: u8,
-                                     chunk: &mut ListChunk| {
-                        let (runs, nruns) = col_runs(cx, r, g.nx, periodic);
-                        let (r0, r1) = (cy.saturating_sub(r).max(row_lo), (cy + r).min(row_hi));
-                        for row in r0..=r1 {
-                            let base = (row - row_lo) * g.nx;
-                            for &(c0, c1) in &runs[..nruns] {
-                                let a = starts[base + c0] as usize;
-                                let b = starts[base + c1 + 1] as usize;
-                                scan(src, a, b, cut2, max_class, chunk);
-                            }
-                        }
-                    };
-                    if mobile[i] {
-                        scan_grid(&main, cell_start, rows, 2, cutm2, MOBILE, chunk);
-                    } else {
-                        scan_grid(&main, cell_start, rows, 1, cut2, QUIET, chunk);
-                        if !mg.is_empty() && cy + 2 >= mg.row_lo && cy <= mg.row_hi + 2 {
-                            let rows = (mg.row_lo, mg.row_hi);
-                            scan_grid(&mob, &mg.start, rows, 2, cutm2, MOBILE, chunk);
-                        }
-                    }
+        // Each chunk's rows by the member that takes the chunk in the step's loops (its home
+        // run of the cuts, less the kept chunks), so the lists are built where they are read.
+        let homes: Vec<_> = cuts
+            .homes(nchunks)
+            .into_iter()
+            .map(|r| r.start.max(kept) - kept..r.end.max(kept) - kept)
+            .collect();
+        let parts: Vec<_> = self.chunks[kept..].iter_mut().enumerate().collect();
+        team::run_homed(parts, &homes, |(c, chunk)| {
+            let c = kept + c;
+            let lo = c * CHUNK;
+            let hi = (lo + CHUNK).min(n_all);
+            chunk.start.clear();
+            chunk.nbr.clear();
+            chunk.xi.clear();
+            if lo >= n {
+                // All in the tail: no entries.
+                chunk.start.resize(hi - lo + 1, 0);
+                chunk.reach = 0;
+                return;
+            }
+            chunk.start.push(0);
+            for i in lo..hi {
+                if i >= n || frozen[i] {
                     chunk.start.push(chunk.nbr.len() as u32);
+                    continue;
                 }
-                chunk.measure_reach(c);
-            });
+                let (xi, yi) = (x[i], y[i]);
+                let old_i = old_index(i);
+                // The cell binned for this disc (indexed by its index at binning time).
+                let cell = cell_of[old_i - kept * CHUNK] as usize;
+                let (cx, cy) = (cell % g.nx, cell / g.nx);
+                let contacts = if sorted {
+                    old_contacts.of(old_i)
+                } else {
+                    history::Row::direct(old_list, i)
+                };
+                // Candidates of slots a..b of `src` closer than sqrt(cut2) and of class at
+                // most `max_class`, in blocks of BLOCK: the distance test writes each
+                // candidate's slot and advances the count by the test's outcome (no branch to
+                // mispredict on the ~1 in 3 that pass), then the hits are listed in slot
+                // order, so the list is the same as a branchy scan's.
+                let scan = |src: &Source,
+                            a: usize,
+                            b: usize,
+                            cut2: f64,
+                            max_class: u8,
+                            chunk: &mut ListChunk| {
+                    const BLOCK: usize = 32;
+                    let mut hits = [0u32; BLOCK];
+                    let (xr, yr, cr) = (&src.x[a..b], &src.y[a..b], &src.class[a..b]);
+                    for base in (0..xr.len()).step_by(BLOCK) {
+                        let end = (base + BLOCK).min(xr.len());
+                        let mut cnt = 0usize;
+                        for ((k, (&xk, &yk)), &ck) in (base..end)
+                            .zip(xr[base..end].iter().zip(&yr[base..end]))
+                            .zip(&cr[base..end])
+                        {
+                            // An infinite period leaves ddx as it is.
+                            let ddx = min_image(xk - xi, period);
+                            let ddy = yk - yi;
+                            let hit = (ddx * ddx + ddy * ddy < cut2) & (ck <= max_class);
+                            hits[cnt % BLOCK] = (a + k) as u32;
+                            cnt += hit as usize;
+                        }
+                        for &k in &hits[..cnt] {
+                            let j = src.map.map_or(k as usize, |m| m[k as usize] as usize);
+                            if j <= i {
+                                continue;
+                            }
+                            chunk.nbr.push(j as u32);
+                            let key = if sorted { id[j] } else { j as u32 };
+                            chunk.xi.push(contacts.get(key));
+                        }
+                    }
+                };
+                // Rows cy − r ..= cy + r within rows lo..=hi of a grid whose cell runs are
+                // `starts` (relative to row `lo`).
+                let scan_grid = |src: &Source,
+                                 starts: &[u32],
+                                 (row_lo, row_hi): (usize, usize),
+                                 r: usize,
+                                 cut2: f64,
+                                 max_class: u8,
+                                 chunk: &mut ListChunk| {
+                    let (runs, nruns) = col_runs(cx, r, g.nx, periodic);
+                    let (r0, r1) = (cy.saturating_sub(r).max(row_lo), (cy + r).min(row_hi));
+                    for row in r0..=r1 {
+                        let base = (row - row_lo) * g.nx;
+                        for &(c0, c1) in &runs[..nruns] {
+                            let a = starts[base + c0] as usize;
+                            let b = starts[base + c1 + 1] as usize;
+                            scan(src, a, b, cut2, max_class, chunk);
+                        }
+                    }
+                };
+                if mobile[i] {
+                    scan_grid(&main, cell_start, rows, 2, cutm2, MOBILE, chunk);
+                } else {
+                    scan_grid(&main, cell_start, rows, 1, cut2, QUIET, chunk);
+                    if !mg.is_empty() && cy + 2 >= mg.row_lo && cy <= mg.row_hi + 2 {
+                        let rows = (mg.row_lo, mg.row_hi);
+                        scan_grid(&mob, &mg.start, rows, 2, cutm2, MOBILE, chunk);
+                    }
+                }
+                chunk.start.push(chunk.nbr.len() as u32);
+            }
+            chunk.measure_reach(c);
+        });
     }
 }
 

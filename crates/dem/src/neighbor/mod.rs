@@ -233,7 +233,9 @@ impl NeighborList {
     /// already and stays so, in place. `span` says which rows to rebuild (a partial rebuild, see
     /// [`Span`] and [`NeighborList::partial_span`]; a re-sort is always full). Pairs are listed
     /// by the discs' reference positions, which the rebuild sets to the current ones from
-    /// `span.reset_from` on.
+    /// `span.reset_from` on. Each chunk's rows are built by the member of the team whose home
+    /// run of `cuts` holds the chunk (see `crate::team`; the lists do not depend on it).
+    #[allow(clippy::too_many_arguments)]
     pub fn rebuild(
         &mut self,
         p: &mut Particles,
@@ -242,6 +244,7 @@ impl NeighborList {
         limit: usize,
         motion: Motion,
         span: Span,
+        cuts: &crate::team::Cuts,
     ) -> Result<(), DemError> {
         let n_all = p.n_local;
         let n = limit.min(n_all);
@@ -295,7 +298,7 @@ impl NeighborList {
         }
         self.frozen = frozen;
         self.gather_cells(p, lo, n, sorted);
-        self.build_lists(p, lo, n, sorted, skin_m);
+        self.build_lists(p, lo, n, sorted, skin_m, cuts);
         self.builds += 1;
         self.partial_builds += !span.is_full() as u64;
         self.rebuilt_rows += (n - lo) as u64;
