@@ -12,9 +12,12 @@
 //! colour order, then the disc's own unit in index order), the same bits on any number of
 //! threads.
 //!
-//! On x86-64 processors with AVX-512F the rows of a chunk go through a vector pass
-//! (`avx512.rs`) that evaluates the law eight entries at a time and gives the same bits; the
-//! [`crate::simd::Kernel`] says which pass runs.
+//! On x86-64 processors with AVX-512F the rows of every chunk go through a vector pass
+//! (`avx512.rs`) that screens eight entries at a time, evaluates the law on the touching ones
+//! only and gives the same bits; the [`crate::simd::Kernel`] says which pass runs.
+//!
+//! The chunks of each colour are shared among the threads by [`crate::team::run_homed`]: each
+//! thread takes the groups whose writer unit lies in its run of the step's cuts first.
 
 #[cfg(target_arch = "x86_64")]
 mod avx512;
@@ -59,7 +62,7 @@ pub fn pair_forces(
 ) -> usize {
     let n = n.min(p.n_local);
     let nchunks = n.div_ceil(CHUNK).min(lists.len());
-    // Kept from the previous pass: each chunk's touching count picks its pass (`vector_pays`).
+    // Kept from the previous pass: each chunk's touching count weighs its cost (`chunk_costs`).
     stats.resize(nchunks, PairStat::default());
     let (unit, colours) = colouring(&lists[..nchunks]);
     // Discs per writer unit and per group (a unit and the units its entries reach).
@@ -137,7 +140,7 @@ pub fn pair_forces(
                     let geo = (diameter, period, dt);
                     *stat = match kernel.token() {
                         #[cfg(target_arch = "x86_64")]
-                        Some(token) if vector_pays(stat.contacts, list.nbr.len()) => {
+                        Some(token) => {
                             avx512::chunk_pass(token, list, base, gbase, n, kin, shares, model, geo)
                         }
                         _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
@@ -149,25 +152,9 @@ pub fn pair_forces(
     colours.min(nunits)
 }
 
-/// The vector pass runs a chunk when at least this fraction of its entries touched at the
-/// previous pass. Below it the scalar pass is the faster: it skips an entry that does not touch
-/// for the price of a well-predicted branch, where the vector pass evaluates the law and adds
-/// the (zero) result for every entry. Whole b1, 1 thread, pair stage: 0 / 0.1 / 0.25 / 0.4
-/// gave 10.8 / 9.8 / 8.3 / 9.1 s (the scalar pass alone 10.0 s); an upper limit of 0.9 (the
-/// scalar pass for the compacted sand) gave 8.7 s, and on the dense case did not pay either.
-const VECTOR_FROM: f64 = 0.25;
-
-/// Whether a chunk whose `entries` had `touching` touching at the previous pass goes through the
-/// vector pass (either pass gives the same bits).
-#[cfg(target_arch = "x86_64")]
-fn vector_pays(touching: u64, entries: usize) -> bool {
-    entries > 0 && touching as f64 >= VECTOR_FROM * entries as f64
-}
-
 /// An estimate of what each of the first `nchunks` chunks costs per step [ns]: the two
-/// integration passes over its discs and its pair pass, by the pass that will take it (from the
-/// touching count of the previous pass, as [`pair_forces`] picks it). Only where the team's
-/// cuts fall depends on it, never a result.
+/// integration passes over its discs and its pair pass, by its entries and the touching count
+/// of the previous pass. Only where the team's cuts fall depends on it, never a result.
 pub fn chunk_costs<'a>(
     kernel: Kernel,
     lists: &'a [ListChunk],
@@ -179,15 +166,11 @@ pub fn chunk_costs<'a>(
         let discs = (n - c * CHUNK).min(CHUNK) as f64;
         let entries = list.nbr.len();
         let touching = stats.get(c).map_or(0, |s| s.contacts);
-        let vector = match kernel.token() {
-            #[cfg(target_arch = "x86_64")]
-            Some(_) => vector_pays(touching, entries),
-            _ => false,
-        };
+        let vector = kernel.token().is_some();
         // ns per disc (the two integration passes), per entry and per touching entry of the
         // pair passes, roughly as the lattice bench and b1's stage timers give them.
         let pairs = if vector {
-            4.0 * entries as f64
+            1.5 * entries as f64 + 5.0 * touching as f64
         } else {
             1.5 * entries as f64 + 8.0 * touching as f64
         };
