@@ -256,6 +256,16 @@ fn load_block(
     row
 }
 
+/// The lanes of the vector at `v` that hold one of the first `m` entries (v < m).
+#[inline(always)]
+fn live(m: usize, v: usize) -> __mmask8 {
+    if m - v >= 8 {
+        0xff
+    } else {
+        (1u8 << (m - v)) - 1
+    }
+}
+
 /// The touching test over the block's first `m` entries, eight lanes at a time: the touching
 /// entries' positions, dx, dy and r² compressed in list order into `blk.at`, `blk.dx`,
 /// `blk.dy`, `blk.r2` (padded with copies of the first entry to whole vectors), their number in
@@ -271,11 +281,7 @@ unsafe fn screen(blk: &mut Block, m: usize, (x, y): (&[f64], &[f64]), c: &Consts
     let lanes = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
     let mut nt = 0usize;
     for v in (0..m).step_by(8) {
-        let live: __mmask8 = if m - v >= 8 {
-            0xff
-        } else {
-            (1u8 << (m - v)) - 1
-        };
+        let live = live(m, v);
         // SAFETY (loads and stores): v + 8 ≤ BLK, as BLK is a multiple of 8 and v < m ≤ BLK;
         // a compressed store writes at most as many values as entries so far, nt + 8 ≤ BLK.
         let ii = _mm256_loadu_si256(blk.own.as_ptr().add(v) as *const __m256i);
@@ -344,11 +350,7 @@ unsafe fn law(blk: &mut Block, (_, _, vx, vy, omega): Kinematics, c: &Consts) {
     let nt = blk.contacts as usize;
     let mut largest = _mm512_setzero_pd();
     for v in (0..nt).step_by(8) {
-        let live: __mmask8 = if nt - v >= 8 {
-            0xff
-        } else {
-            (1u8 << (nt - v)) - 1
-        };
+        let live = live(nt, v);
         // SAFETY (loads and stores): v + 8 ≤ BLK (padded by `screen`).
         let q = _mm512_loadu_si512(blk.at.as_ptr().add(v) as *const _);
         let dx = _mm512_loadu_pd(blk.dx.as_ptr().add(v));
