@@ -180,11 +180,7 @@ pub(super) fn chunk_pass(
             let (i, j) = (blk.own[q] as usize, blk.nbr[q] as usize);
             if i != row {
                 if row != usize::MAX {
-                    let kl = row - gbase;
-                    fx[kl] += f.x;
-                    fy[kl] += f.y;
-                    tq[kl] += t;
-                    untouched[kl] = false;
+                    add_row((fx, fy, tq, untouched), row - gbase, f, t);
                 }
                 row = i;
                 f = Vec2::ZERO;
@@ -202,13 +198,19 @@ pub(super) fn chunk_pass(
         lo = hi;
     }
     if row != usize::MAX {
-        let kl = row - gbase;
-        fx[kl] += f.x;
-        fy[kl] += f.y;
-        tq[kl] += t;
-        untouched[kl] = false;
+        add_row((fx, fy, tq, untouched), row - gbase, f, t);
     }
     st
+}
+
+/// A touching row's sums added to its disc's share `kl`, as the scalar pass adds them at the
+/// end of the row.
+#[inline(always)]
+fn add_row((fx, fy, tq, untouched): Shares, kl: usize, f: Vec2, t: f64) {
+    fx[kl] += f.x;
+    fy[kl] += f.y;
+    tq[kl] += t;
+    untouched[kl] = false;
 }
 
 /// Fill the block with entries `lo..hi` (at most [`BLK`]): their discs (rows from `row`, the
