@@ -198,11 +198,7 @@ pub fn bench(
         per(k.contact_steps),
         per(k.colour_steps)
     );
-    println!(
-        "pair pass    {} ({:.0}% of the chunk passes vectorised)",
-        run.kernel().name(),
-        100.0 * k.vector_chunk_steps as f64 / k.chunk_steps.max(1) as f64
-    );
+    println!("pair pass    {}", run.kernel().name());
     let t = run.timers();
     println!(
         "stages       integrate {:.3} s, neighbour {:.3} s, pairs {:.3} s, walls+guards {:.3} s, observables+rest {:.3} s",

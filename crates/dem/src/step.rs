@@ -55,10 +55,6 @@ pub struct Counters {
     pub mobile_steps: u64,
     /// Sum over force evaluations of the colours of the pair pass (its parallel passes).
     pub colour_steps: u64,
-    /// Sum over force evaluations of the chunks of the pair pass.
-    pub chunk_steps: u64,
-    /// The same over the chunks that went through the vector pass ([`Kernel`]).
-    pub vector_chunk_steps: u64,
     /// Rebuilds by what made the list stale, indexed by [`Stale`] (the first cause found).
     pub stale: [u64; Stale::COUNT],
 }
@@ -295,10 +291,8 @@ impl Pipeline {
         let limit = w.max_overlap_fraction * d;
         let mut pairs = 0u64;
         let mut worst = PairStat::default();
-        self.counters.chunk_steps += self.pair_stats.len() as u64;
         for s in &self.pair_stats {
             pairs += s.contacts;
-            self.counters.vector_chunk_steps += s.vector as u64;
             if s.max_overlap > worst.max_overlap {
                 worst = *s;
             }

@@ -49,7 +49,7 @@ thread_local! {
 }
 
 /// Run `f` on a worker thread of the rayon pool and return its result, with the pool's other
-/// workers as a team for the parallel loops of the step ([`run`]). A loop of steps run through
+/// workers as a team for the parallel loops of the step ([`run_homed`]). A loop of steps run through
 /// this starts each parallel loop from inside the pool instead of handing it over from an
 /// outside thread and waiting (a cross-thread wake-up per loop, several loops per step; case
 /// B1, 8,000 steps, 1 thread: 16.1 -> 13.4 s).
@@ -255,9 +255,9 @@ fn unpack(v: u64) -> (usize, usize) {
 /// A part and its result, for the one member that claimed its index.
 struct Slot<P, R>(std::cell::UnsafeCell<(Option<P>, Option<R>)>);
 
-// SAFETY: a slot is only reached through `Slot::get` by the member that claimed its index, and
-// every index is claimed at most once (see `run_homed`), so no two threads ever access one
-// slot; P and R are Send, so moving them to that thread and back is sound.
+// SAFETY: `run_homed` reaches a slot only through the index a member has just claimed, and
+// every index is claimed at most once, so no two threads ever access one slot; P and R are
+// Send, so moving them to that thread and back is sound.
 unsafe impl<P: Send, R: Send> Sync for Slot<P, R> {}
 
 /// Run `f` on every part and return the results in part order. Member t of the team first runs
@@ -266,7 +266,9 @@ unsafe impl<P: Send, R: Send> Sync for Slot<P, R> {}
 /// fullest. So while the estimate behind the runs holds, each member keeps its parts from loop
 /// to loop (and their data in its cache); where it does not, only the parts on either side of
 /// where two members meet change hands. Every part runs once, whatever the number of members.
-/// Panics in `f` reach the caller once every part has run.
+/// Panics in `f` reach the caller once every part has run. Allocates the runs, the slots and
+/// the results (a few small blocks per loop, as the callers' `parts` do; no gain was measured
+/// in keeping them).
 pub fn run_homed<P: Send, R: Send>(
     parts: Vec<P>,
     homes: &[Range<usize>],
@@ -358,7 +360,7 @@ impl Cuts {
     }
 
     /// The chunks of member `t` among `nchunks`.
-    pub fn chunks(&self, t: usize, nchunks: usize) -> std::ops::Range<usize> {
+    pub fn chunks(&self, t: usize, nchunks: usize) -> Range<usize> {
         let lo = self.at.get(t).copied().unwrap_or(0).min(nchunks);
         let hi = if t + 1 >= self.members() {
             nchunks
@@ -374,11 +376,6 @@ impl Cuts {
             .map(|t| self.chunks(t, nchunks))
             .collect()
     }
-
-    /// The member that takes chunk `c`.
-    pub fn owner(&self, c: usize) -> usize {
-        self.at.partition_point(|&a| a <= c).saturating_sub(1)
-    }
 }
 
 #[cfg(test)]
@@ -391,8 +388,6 @@ mod tests {
         cuts.balance([4.0, 1.0, 1.0, 1.0, 1.0].into_iter(), 2);
         assert_eq!(cuts.chunks(0, 5), 0..1);
         assert_eq!(cuts.chunks(1, 5), 1..5);
-        assert_eq!(cuts.owner(0), 0);
-        assert_eq!(cuts.owner(3), 1);
         cuts.balance([1.0; 8].into_iter(), 4);
         let runs: Vec<_> = (0..4).map(|t| cuts.chunks(t, 8)).collect();
         assert_eq!(runs, vec![0..2, 2..4, 4..6, 6..8]);

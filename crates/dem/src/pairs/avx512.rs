@@ -110,10 +110,7 @@ pub(super) fn chunk_pass(
     (diameter, period, dt): (f64, Option<f64>, f64),
 ) -> PairStat {
     let radius = 0.5 * diameter;
-    let mut st = PairStat {
-        vector: true,
-        ..PairStat::default()
-    };
+    let mut st = PairStat::default();
     if base >= n {
         return st;
     }

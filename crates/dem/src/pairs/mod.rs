@@ -38,8 +38,6 @@ pub struct PairStat {
     pub at: (u32, u32),
     /// Number of touching pairs.
     pub contacts: u64,
-    /// Whether the chunk went through the vector pass.
-    pub vector: bool,
 }
 
 /// Overwrite the force and torque of discs `0..n` with the sum of their pair contacts (discs
@@ -91,11 +89,11 @@ pub fn pair_forces(
             .min((n - lo).div_ceil(span));
         // Each member's home: the groups whose writer unit begins in its run of chunks (a
         // contiguous run of groups; see `team::run_homed`).
+        // The first group whose writer unit, colour + g·colours, begins at or after the run's
+        // first chunk.
         let first = |t: usize| {
-            let c0 = cuts.chunks(t, nchunks).start;
-            (0..ngroups)
-                .position(|g| (colour + g * colours) * unit >= c0)
-                .unwrap_or(ngroups)
+            let u0 = cuts.chunks(t, nchunks).start.div_ceil(unit);
+            u0.saturating_sub(colour).div_ceil(colours).min(ngroups)
         };
         let homes: Vec<std::ops::Range<usize>> = (0..cuts.members())
             .map(|t| {
@@ -162,11 +160,11 @@ pub fn chunk_costs<'a>(
     n: usize,
 ) -> impl Iterator<Item = f64> + Clone + 'a {
     let nchunks = n.div_ceil(CHUNK).min(lists.len());
+    let vector = kernel.token().is_some();
     lists[..nchunks].iter().enumerate().map(move |(c, list)| {
         let discs = (n - c * CHUNK).min(CHUNK) as f64;
         let entries = list.nbr.len();
         let touching = stats.get(c).map_or(0, |s| s.contacts);
-        let vector = kernel.token().is_some();
         // ns per disc (the two integration passes), per entry and per touching entry of the
         // pair passes, roughly as the lattice bench and b1's stage timers give them.
         let pairs = if vector {
