@@ -10,7 +10,7 @@ mod avx512;
 use crate::neighbor::CHUNK;
 use crate::particles::Particles;
 use crate::simd::Kernel;
-use crate::team::{self, Cuts};
+use crate::team::{self, Cuts, Strided};
 
 /// Per-chunk outcome of the first half step.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -186,18 +186,25 @@ pub fn kick_drift(
         ..
     } = p;
     let nchunks = n.div_ceil(CHUNK);
-    let parts: Vec<_> = x[..n]
-        .chunks_mut(CHUNK)
-        .zip(y[..n].chunks_mut(CHUNK))
-        .zip(vx[..n].chunks_mut(CHUNK))
-        .zip(vy[..n].chunks_mut(CHUNK))
-        .zip(omega[..n].chunks_mut(CHUNK))
-        .enumerate()
-        .collect();
+    let parts = (
+        Strided::chunks(&mut x[..n], CHUNK),
+        Strided::chunks(&mut y[..n], CHUNK),
+        Strided::chunks(&mut vx[..n], CHUNK),
+        Strided::chunks(&mut vy[..n], CHUNK),
+        Strided::chunks(&mut omega[..n], CHUNK),
+    );
     let homes = cuts.homes(nchunks);
     let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
     let (x_ref, y_ref, frozen, mobile) = (&x_ref[..], &y_ref[..], &frozen[..], &mobile[..]);
-    let per_chunk = team::run_homed(parts, &homes, |(c, ((((x, y), vx), vy), om))| {
+    /// One chunk's five position and velocity arrays.
+    type Kin<'a> = (
+        &'a mut [f64],
+        &'a mut [f64],
+        &'a mut [f64],
+        &'a mut [f64],
+        &'a mut [f64],
+    );
+    let chunk = |total: &mut DriftStat, c: usize, (x, y, vx, vy, om): Kin| {
         let lo = c * CHUNK;
         // Every slice of one length, so that no access in the loop needs a bounds check.
         let len = x.len();
@@ -274,15 +281,18 @@ pub fn kick_drift(
         } else {
             None
         };
-        DriftStat {
-            disp_box: acc.all,
-            quiet_box: acc.quiet,
-            quiet_d2: acc.quiet_d2,
-            non_finite,
-            frontier: acc.frontier,
-        }
-    });
-    per_chunk.into_iter().fold(DriftStat::default(), merge)
+        *total = merge(
+            *total,
+            DriftStat {
+                disp_box: acc.all,
+                quiet_box: acc.quiet,
+                quiet_d2: acc.quiet_d2,
+                non_finite,
+                frontier: acc.frontier,
+            },
+        );
+    };
+    team::run_homed_fold(parts, &homes, DriftStat::default, chunk, merge)
 }
 
 /// The outcome of two runs of discs together (min, max, or and first index: the same whatever
@@ -314,14 +324,13 @@ pub fn kick(p: &mut Particles, n: usize, cuts: &Cuts, half_dt_m: f64, half_dt_i:
         ..
     } = p;
     let nchunks = n.div_ceil(CHUNK);
-    let parts: Vec<_> = vx[..n]
-        .chunks_mut(CHUNK)
-        .zip(vy[..n].chunks_mut(CHUNK))
-        .zip(omega[..n].chunks_mut(CHUNK))
-        .enumerate()
-        .collect();
+    let parts = (
+        Strided::chunks(&mut vx[..n], CHUNK),
+        Strided::chunks(&mut vy[..n], CHUNK),
+        Strided::chunks(&mut omega[..n], CHUNK),
+    );
     let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
-    team::run_homed(parts, &cuts.homes(nchunks), |(c, ((vx, vy), om))| {
+    team::run_homed(parts, &cuts.homes(nchunks), |c, (vx, vy, om)| {
         // Every slice of one length: no bounds check in the loop, which vectorises.
         let (lo, len) = (c * CHUNK, vx.len());
         let (vy, om) = (&mut vy[..len], &mut om[..len]);

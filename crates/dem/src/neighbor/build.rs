@@ -17,7 +17,7 @@
 use super::{min_image, Grid, ListChunk, NeighborList, CHUNK};
 use crate::contact::history;
 use crate::particles::Particles;
-use crate::team::{self, Cuts};
+use crate::team::{self, Cuts, Each};
 
 /// Class of a disc in the cell-ordered scratch (quiet < mobile < frozen, so "accept up to
 /// class c" is one comparison).
@@ -212,8 +212,7 @@ impl NeighborList {
             .into_iter()
             .map(|r| r.start.max(kept) - kept..r.end.max(kept) - kept)
             .collect();
-        let parts: Vec<_> = self.chunks[kept..].iter_mut().enumerate().collect();
-        team::run_homed(parts, &homes, |(c, chunk)| {
+        team::run_homed(Each::new(&mut self.chunks[kept..]), &homes, |c, chunk| {
             let c = kept + c;
             let lo = c * CHUNK;
             let hi = (lo + CHUNK).min(n_all);

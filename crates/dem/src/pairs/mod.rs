@@ -27,7 +27,7 @@ use crate::math::Vec2;
 use crate::neighbor::{min_image, ListChunk, CHUNK};
 use crate::particles::Particles;
 use crate::simd::Kernel;
-use crate::team::{self, Cuts};
+use crate::team::{self, Cuts, Parts, Strided};
 
 /// Per-chunk outcome of the pair pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -108,44 +108,39 @@ pub fn pair_forces(
             .collect();
         // Group g: its writer unit's lists and stats, and its shares.
         let from = (colour * unit).min(nchunks);
-        let parts: Vec<_> = lists[from..nchunks]
-            .chunks_mut(unit)
-            .step_by(colours)
-            .zip(stats[from..nchunks].chunks_mut(unit).step_by(colours))
-            .zip(fx[lo..n].chunks_mut(span))
-            .zip(fy[lo..n].chunks_mut(span))
-            .zip(tq[lo..n].chunks_mut(span))
-            .zip(untouched[lo..n].chunks_mut(span))
-            .enumerate()
-            .collect();
-        debug_assert_eq!(parts.len(), ngroups);
-        team::run_homed(
-            parts,
-            &homes,
-            |(g, (((((lists, stats), fx), fy), tq), untouched))| {
-                let gbase = lo + g * span;
-                if colour == 0 {
-                    // No unit has written to this group yet, and none of a later colour will
-                    // before this unit's turn: clear it.
-                    fx.fill(0.0);
-                    fy.fill(0.0);
-                    tq.fill(0.0);
-                }
-                for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
-                    let base = gbase + u * CHUNK;
-                    let kin = (x, y, vx, vy, omega);
-                    let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
-                    let geo = (diameter, period, dt);
-                    *stat = match kernel.token() {
-                        #[cfg(target_arch = "x86_64")]
-                        Some(token) => {
-                            avx512::chunk_pass(token, list, base, gbase, n, kin, shares, model, geo)
-                        }
-                        _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
-                    };
-                }
-            },
+        let stride = colours * unit;
+        let parts = (
+            Strided::new(&mut lists[..nchunks], from, stride, unit),
+            Strided::new(&mut stats[..nchunks], from, stride, unit),
+            Strided::new(&mut fx[..n], lo, span, span),
+            Strided::new(&mut fy[..n], lo, span, span),
+            Strided::new(&mut tq[..n], lo, span, span),
+            Strided::new(&mut untouched[..n], lo, span, span),
         );
+        debug_assert_eq!(parts.count(), ngroups);
+        team::run_homed(parts, &homes, |g, (lists, stats, fx, fy, tq, untouched)| {
+            let gbase = lo + g * span;
+            if colour == 0 {
+                // No unit has written to this group yet, and none of a later colour will
+                // before this unit's turn: clear it.
+                fx.fill(0.0);
+                fy.fill(0.0);
+                tq.fill(0.0);
+            }
+            for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
+                let base = gbase + u * CHUNK;
+                let kin = (x, y, vx, vy, omega);
+                let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
+                let geo = (diameter, period, dt);
+                *stat = match kernel.token() {
+                    #[cfg(target_arch = "x86_64")]
+                    Some(token) => {
+                        avx512::chunk_pass(token, list, base, gbase, n, kin, shares, model, geo)
+                    }
+                    _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
+                };
+            }
+        });
     }
     colours.min(nunits)
 }
