@@ -201,7 +201,7 @@ pub fn bench(
     println!("pair pass    {}", run.kernel().name());
     let t = run.timers();
     println!(
-        "stages       integrate {:.3} s, neighbour {:.3} s, pairs {:.3} s, walls+guards {:.3} s, observables+rest {:.3} s",
+        "stages       integrate+planes {:.3} s, neighbour {:.3} s, pairs {:.3} s, guards {:.3} s, observables+rest {:.3} s",
         t.integrate,
         t.neighbor,
         t.pairs,

@@ -1,12 +1,14 @@
 //! The time step, in order. [`Pipeline::step`] is the whole algorithm on one screen; the
 //! pipeline owns only scratch buffers, the state is the [`World`] it borrows.
 
+use crate::boundary::{PlaneChunk, PlaneFound, WallsForce};
 use crate::error::DemError;
 use crate::integrate;
+use crate::neighbor::CHUNK;
 use crate::pairs::{chunk_costs, pair_forces, PairStat};
 use crate::particles::Particles;
 use crate::simd::Kernel;
-use crate::team::{self, Cuts};
+use crate::team::{self, Cuts, Strided};
 use crate::world::World;
 
 /// Scratch buffers of the step; holds no simulation state.
@@ -28,13 +30,13 @@ pub struct Pipeline {
 /// Seconds spent in each stage of the step (zero unless a clock was given).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StageTimers {
-    /// Kicks and drift.
+    /// Kicks and drift, and the plane forces (computed chunk by chunk with the second kick).
     pub integrate: f64,
     /// Neighbour rebuilds (binning, sorting, list build, wall candidates).
     pub neighbor: f64,
     /// Disc–disc forces.
     pub pairs: f64,
-    /// Target and side-wall forces and the guards.
+    /// The guards on the forces (and what the planes felt, recorded in the world).
     pub walls: f64,
 }
 
@@ -180,14 +182,15 @@ impl Pipeline {
         }
         let t2 = self.tick();
 
-        // 3. Forces: disc–disc, then the planes; guards on the result.
-        self.forces(w)?;
+        // 3. Forces: disc–disc, then the planes together with 4., the half kick with the new
+        // forces, chunk by chunk (a disc's plane forces are its own, so each chunk is kicked
+        // once they are in); the guards on the result.
+        self.pair_pass(w);
         let t3 = self.tick();
-
-        // 4. Half kick with the new forces.
-        let active = w.active_end();
-        integrate::kick(&mut w.particles, active, &self.cuts, hm, hi);
+        let planes = self.planes(w, Some((hm, hi)));
         let t4 = self.tick();
+        self.guards(w, planes)?;
+        let active = w.active_end();
         self.timers.integrate += (t1 - t0) + (t4 - t3);
         self.timers.neighbor += t2 - t1;
         w.target.kick(h);
@@ -260,7 +263,15 @@ impl Pipeline {
         Ok(())
     }
 
+    /// The forces of the current state, without a kick (for [`Pipeline::prepare`]).
     fn forces(&mut self, w: &mut World) -> Result<(), DemError> {
+        self.pair_pass(w);
+        let planes = self.planes(w, None);
+        self.guards(w, planes)
+    }
+
+    /// The disc–disc forces, the team's cuts balanced first by each chunk's estimated cost.
+    fn pair_pass(&mut self, w: &mut World) {
         let d = w.disc.diameter;
         let period = w.walls.lateral.period();
         let t0 = self.tick();
@@ -280,11 +291,88 @@ impl Pipeline {
             &mut self.pair_stats,
         );
         self.counters.colour_steps += colours as u64;
+        self.timers.pairs += self.tick() - t0;
+    }
+
+    /// The plane forces (target and side walls), chunk by chunk of the step's cuts, each chunk
+    /// then given the second half kick `kick` = (½Δt/m, ½Δt/I) when asked: one parallel loop
+    /// instead of two, with each wall disc's data in the cache of the thread that integrates
+    /// it. The target's and the side walls' forces are summed in list order (`walls.rs`).
+    fn planes(&mut self, w: &mut World, kick: Option<(f64, f64)>) -> WallsForce {
+        let active = w.active_end();
+        let radius = w.disc.radius();
+        let (pass, pushes) = w.walls.pass(active, &w.target, radius, w.dt);
+        let p = &mut w.particles;
+        let cover = pass.cover.min(p.n_local);
+        let Particles {
+            x,
+            y,
+            vx,
+            vy,
+            omega,
+            fx,
+            fy,
+            tq,
+            wall_xi,
+            untouched,
+            ..
+        } = p;
+        let (x, y) = (&x[..], &y[..]);
+        let parts = (
+            (
+                Strided::chunks(&mut vx[..cover], CHUNK),
+                Strided::chunks(&mut vy[..cover], CHUNK),
+                Strided::chunks(&mut omega[..cover], CHUNK),
+            ),
+            (
+                Strided::chunks(&mut fx[..cover], CHUNK),
+                Strided::chunks(&mut fy[..cover], CHUNK),
+                Strided::chunks(&mut tq[..cover], CHUNK),
+            ),
+            Strided::chunks(&mut wall_xi[..cover], CHUNK),
+            Strided::chunks(&mut untouched[..cover], CHUNK),
+            pushes,
+        );
+        let found = team::run_homed_fold(
+            parts,
+            &self.cuts.homes(pass.nchunks),
+            PlaneFound::default,
+            |found, c, ((vx, vy, om), (fx, fy, tq), wall_xi, untouched, (pt, pl, pr))| {
+                let lo = c * CHUNK;
+                let r = lo..lo + vx.len();
+                let mut ch = PlaneChunk {
+                    x: &x[r.clone()],
+                    y: &y[r],
+                    vx,
+                    vy,
+                    omega: om,
+                    fx,
+                    fy,
+                    tq,
+                    wall_xi,
+                    untouched,
+                };
+                pass.chunk(c, &mut ch, [pt, pl, pr], found);
+                if let Some((hm, hi)) = kick {
+                    // Only the active discs (the planes' cover may reach further).
+                    let k = active.saturating_sub(lo).min(vx.len());
+                    integrate::kick_chunk(
+                        (&mut vx[..k], &mut vy[..k], &mut om[..k]),
+                        (&fx[..k], &fy[..k], &tq[..k]),
+                        hm,
+                        hi,
+                    );
+                }
+            },
+            PlaneFound::merge,
+        );
+        w.walls.finish(found)
+    }
+
+    /// Record what the planes felt and check the overlaps of the last force evaluation.
+    fn guards(&mut self, w: &mut World, wf: WallsForce) -> Result<(), DemError> {
         let t1 = self.tick();
-        self.timers.pairs += t1 - t0;
-        let wf = w
-            .walls
-            .apply(&mut w.particles, &w.target, w.disc.radius(), w.dt);
+        let d = w.disc.diameter;
         w.target.force = wf.target_fy;
         w.side_force = wf.side_fy;
         w.target_contacts = wf.target_contacts;

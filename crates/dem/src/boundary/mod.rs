@@ -5,7 +5,7 @@ pub mod target;
 pub mod walls;
 
 pub use target::{Target, TargetKind};
-pub use walls::{Walls, WallsForce};
+pub use walls::{PlaneChunk, PlaneFound, PlanePass, PushRuns, Walls, WallsForce};
 
 /// What bounds the column laterally.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,7 +7,9 @@
 use super::{Lateral, Target};
 use crate::contact::ContactModel;
 use crate::math::Vec2;
-use crate::particles::{Particles, WALL_LEFT, WALL_RIGHT, WALL_TARGET};
+use crate::neighbor::CHUNK;
+use crate::particles::{Particles, N_WALLS, WALL_LEFT, WALL_RIGHT, WALL_TARGET};
+use crate::team::Runs;
 
 /// Side walls and target contact models with their candidate discs.
 #[derive(Clone, Debug)]
@@ -21,6 +23,13 @@ pub struct Walls {
     near_target: Vec<u32>,
     near_left: Vec<u32>,
     near_right: Vec<u32>,
+    /// Per list (target, left, right): where each chunk of discs' candidates begin, for the
+    /// chunk count in `bounds_for` (recomputed when the lists or that count change).
+    bounds: [Vec<u32>; 3],
+    bounds_for: usize,
+    /// Per list: each candidate's x2 force on its plane in the last pass [N] (+0 when not
+    /// touching), summed in list order by the leader.
+    pushes: [Vec<f64>; 3],
 }
 
 /// What the planes did in one force evaluation.
@@ -46,6 +55,9 @@ impl Walls {
             near_target: vec![],
             near_left: vec![],
             near_right: vec![],
+            bounds: Default::default(),
+            bounds_for: usize::MAX,
+            pushes: Default::default(),
         }
     }
 
@@ -64,6 +76,7 @@ impl Walls {
         self.near_target.clear();
         self.near_left.clear();
         self.near_right.clear();
+        self.bounds_for = usize::MAX;
         let reaches = [radius + skins.0, radius + skins.1];
         let n = n.min(p.n_local);
         for i in 0..n {
@@ -84,66 +97,80 @@ impl Walls {
         }
     }
 
-    /// Add the plane forces to the discs' forces and return what the planes felt.
-    pub fn apply(&self, p: &mut Particles, target: &Target, radius: f64, dt: f64) -> WallsForce {
-        let mut out = WallsForce::default();
-        // Target plane: normal from disc towards the plane is −ê2; the plane moves at (0, v_t).
-        let n = Vec2::new(0.0, -1.0);
-        let u = Vec2::new(0.0, target.v);
-        for &i in &self.near_target {
-            let i = i as usize;
-            let overlap = radius - (p.y[i] - target.y);
-            if let Some(f) = plane(
-                &self.target_model,
-                p,
-                i,
-                WALL_TARGET,
-                overlap,
-                n,
-                u,
-                radius,
-                dt,
-            ) {
-                out.target_fy -= f.y;
-                out.target_contacts += 1;
-                if overlap > out.max_overlap.0 {
-                    out.max_overlap = (overlap, i);
-                }
+    /// Ready a pass of the plane contacts over discs `0..n`, the active ones (the candidates
+    /// are among them), chunk by chunk: the pass, and each list's pushes in runs by chunk.
+    /// Whoever takes chunk c calls [`PlanePass::chunk`] for it; [`Walls::finish`] then sums
+    /// what the planes felt in list order, so the sums do not depend on who took which chunk.
+    pub fn pass(
+        &mut self,
+        n: usize,
+        target: &Target,
+        radius: f64,
+        dt: f64,
+    ) -> (PlanePass<'_>, PushRuns<'_>) {
+        let lists = [
+            &self.near_target[..],
+            &self.near_left[..],
+            &self.near_right[..],
+        ];
+        let last = lists.iter().filter_map(|l| l.last()).max();
+        let cover = n.max(last.map_or(0, |&i| i as usize + 1));
+        let nchunks = cover.div_ceil(CHUNK);
+        if self.bounds_for != nchunks {
+            for ((b, list), push) in self.bounds.iter_mut().zip(lists).zip(&mut self.pushes) {
+                b.clear();
+                b.extend(
+                    (0..=nchunks)
+                        .map(|c| list.partition_point(|&i| (i as usize) < c * CHUNK) as u32),
+                );
+                push.clear();
+                push.resize(list.len(), 0.0);
             }
+            self.bounds_for = nchunks;
         }
-        if let Lateral::Walls { width } = self.lateral {
-            let left = Vec2::new(-1.0, 0.0);
-            let right = Vec2::new(1.0, 0.0);
-            for (list, slot, n) in [
-                (&self.near_left, WALL_LEFT, left),
-                (&self.near_right, WALL_RIGHT, right),
-            ] {
-                for &i in list {
-                    let i = i as usize;
-                    let gap = if slot == WALL_LEFT {
-                        p.x[i]
-                    } else {
-                        width - p.x[i]
-                    };
-                    let overlap = radius - gap;
-                    if let Some(f) = plane(
-                        &self.side_model,
-                        p,
-                        i,
-                        slot,
-                        overlap,
-                        n,
-                        Vec2::ZERO,
-                        radius,
-                        dt,
-                    ) {
-                        out.side_fy -= f.y;
-                        if overlap > out.max_overlap.0 {
-                            out.max_overlap = (overlap, i);
-                        }
-                    }
-                }
-            }
+        let width = match self.lateral {
+            Lateral::Walls { width } => Some(width),
+            _ => None,
+        };
+        let [pt, pl, pr] = &mut self.pushes;
+        let bounds = &self.bounds;
+        let pushes = (
+            Runs::new(pt, &bounds[0]),
+            Runs::new(pl, &bounds[1]),
+            Runs::new(pr, &bounds[2]),
+        );
+        let pass = PlanePass {
+            lists,
+            bounds,
+            offset: [0, lists[0].len(), lists[0].len() + lists[1].len()],
+            models: [&self.target_model, &self.side_model, &self.side_model],
+            width,
+            planes: if width.is_some() { 3 } else { 1 },
+            target: (target.y, target.v),
+            radius,
+            dt,
+            cover,
+            nchunks,
+        };
+        (pass, pushes)
+    }
+
+    /// What the planes felt in the pass that gave `found`: the x2 forces summed over each list
+    /// in order (a candidate not touching adds +0, which changes no sum).
+    pub fn finish(&self, found: PlaneFound) -> WallsForce {
+        let mut out = WallsForce {
+            target_contacts: found.target_contacts,
+            max_overlap: (found.best.0, found.best.2),
+            ..WallsForce::default()
+        };
+        for f in &self.pushes[WALL_TARGET] {
+            out.target_fy -= f;
+        }
+        for f in self.pushes[WALL_LEFT]
+            .iter()
+            .chain(&self.pushes[WALL_RIGHT])
+        {
+            out.side_fy -= f;
         }
         out
     }
@@ -159,6 +186,7 @@ impl Walls {
         self.near_target = t;
         self.near_left = l;
         self.near_right = r;
+        self.bounds_for = usize::MAX;
     }
 
     /// Number of discs currently listed near the target.
@@ -167,31 +195,172 @@ impl Walls {
     }
 }
 
-/// One disc–plane contact: adds the force and torque to disc `i`, returns the force on the disc,
-/// or `None` (and clears the history) when not touching.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn plane(
-    m: &ContactModel,
-    p: &mut Particles,
+/// Each list's pushes (target, left, right), in runs by chunk of discs (see [`Walls::pass`]).
+pub type PushRuns<'a> = (Runs<'a, f64>, Runs<'a, f64>, Runs<'a, f64>);
+
+/// A pass of the plane contacts, chunk by chunk (see [`Walls::pass`]).
+pub struct PlanePass<'w> {
+    lists: [&'w [u32]; 3],
+    bounds: &'w [Vec<u32>; 3],
+    /// Where each list's candidates come in the order of the serial pass (target, left, right).
+    offset: [usize; 3],
+    models: [&'w ContactModel; 3],
+    width: Option<f64>,
+    planes: usize,
+    /// The target's height [m] and x2 velocity [m/s].
+    target: (f64, f64),
+    radius: f64,
+    dt: f64,
+    /// Discs covered (every candidate lies below): at least the `n` asked for.
+    pub cover: usize,
+    /// Chunks of discs covered.
+    pub nchunks: usize,
+}
+
+/// One chunk's arrays for the plane contacts: positions and velocities read, forces, wall
+/// histories and the untouched flags written (index 0 is the chunk's first disc).
+pub struct PlaneChunk<'a> {
+    /// x1 [m].
+    pub x: &'a [f64],
+    /// x2 [m].
+    pub y: &'a [f64],
+    /// v1 [m/s].
+    pub vx: &'a [f64],
+    /// v2 [m/s].
+    pub vy: &'a [f64],
+    /// ω [rad/s].
+    pub omega: &'a [f64],
+    /// F1 [N].
+    pub fx: &'a mut [f64],
+    /// F2 [N].
+    pub fy: &'a mut [f64],
+    /// Torque [N·m].
+    pub tq: &'a mut [f64],
+    /// Tangential history per plane [m].
+    pub wall_xi: &'a mut [[f64; N_WALLS]],
+    /// Whether the disc has touched nothing yet.
+    pub untouched: &'a mut [bool],
+}
+
+impl PlanePass<'_> {
+    /// The plane contacts of the candidates in chunk `c` (whose arrays `ch` holds): their x2
+    /// forces into `pushes`, the chunk's runs of the lists' pushes (+0 when not touching), the
+    /// target's contacts and the largest overlap into `found`.
+    pub fn chunk(
+        &self,
+        c: usize,
+        ch: &mut PlaneChunk,
+        pushes: [&mut [f64]; 3],
+        found: &mut PlaneFound,
+    ) {
+        let base = c * CHUNK;
+        let normals = [
+            Vec2::new(0.0, -1.0),
+            Vec2::new(-1.0, 0.0),
+            Vec2::new(1.0, 0.0),
+        ];
+        // The target plane moves at (0, v_t); the side walls are still.
+        let speeds = [Vec2::new(0.0, self.target.1), Vec2::ZERO, Vec2::ZERO];
+        for (s, push) in pushes.into_iter().enumerate().take(self.planes) {
+            let first = self.bounds[s][c] as usize;
+            for (k, f_y) in push.iter_mut().enumerate() {
+                let i = self.lists[s][first + k] as usize - base;
+                let gap = match s {
+                    WALL_TARGET => ch.y[i] - self.target.0,
+                    WALL_LEFT => ch.x[i],
+                    _ => self.width.unwrap_or(f64::INFINITY) - ch.x[i],
+                };
+                let overlap = self.radius - gap;
+                let at = Contact {
+                    i,
+                    slot: s,
+                    overlap,
+                    n: normals[s],
+                    u: speeds[s],
+                };
+                *f_y = match plane(self.models[s], ch, at, self.radius, self.dt) {
+                    Some(f) => {
+                        found.note(s, self.offset[s] + first + k, overlap, base + i);
+                        f.y
+                    }
+                    None => 0.0,
+                };
+            }
+        }
+    }
+}
+
+/// What a pass of the plane contacts found besides the forces: the target's contacts and the
+/// largest overlap, with its place in the serial order (target, left, right list) and the disc.
+#[derive(Clone, Copy, Debug)]
+pub struct PlaneFound {
+    target_contacts: u32,
+    best: (f64, usize, usize),
+}
+
+impl Default for PlaneFound {
+    fn default() -> Self {
+        PlaneFound {
+            target_contacts: 0,
+            best: (0.0, usize::MAX, 0),
+        }
+    }
+}
+
+impl PlaneFound {
+    /// A contact of plane `s` at place `at` of the serial order, disc `i`.
+    fn note(&mut self, s: usize, at: usize, overlap: f64, i: usize) {
+        self.target_contacts += (s == WALL_TARGET) as u32;
+        let b = (overlap, at, i);
+        if Self::before(b, self.best) {
+            self.best = b;
+        }
+    }
+
+    /// Whether `a` is the larger overlap, or the same one earlier in the serial order (which
+    /// kept the first of equal overlaps): any grouping of the candidates gives the same.
+    fn before(a: (f64, usize, usize), b: (f64, usize, usize)) -> bool {
+        a.0 > b.0 || (a.0 == b.0 && a.1 < b.1)
+    }
+
+    /// Both passes' findings (the same whatever the order).
+    pub fn merge(a: PlaneFound, b: PlaneFound) -> PlaneFound {
+        PlaneFound {
+            target_contacts: a.target_contacts + b.target_contacts,
+            best: if Self::before(b.best, a.best) {
+                b.best
+            } else {
+                a.best
+            },
+        }
+    }
+}
+
+/// A disc near a plane: its index in the chunk, the plane's slot, the overlap [m], the plane's
+/// normal from the disc and its velocity [m/s].
+struct Contact {
     i: usize,
     slot: usize,
     overlap: f64,
     n: Vec2,
     u: Vec2,
-    radius: f64,
-    dt: f64,
-) -> Option<Vec2> {
-    if overlap <= 0.0 {
-        p.wall_xi[i][slot] = 0.0;
+}
+
+/// One disc–plane contact: adds the force and torque to the disc, returns the force on the
+/// disc, or `None` (and clears the history) when not touching.
+#[inline]
+fn plane(m: &ContactModel, c: &mut PlaneChunk, at: Contact, radius: f64, dt: f64) -> Option<Vec2> {
+    let i = at.i;
+    if at.overlap <= 0.0 {
+        c.wall_xi[i][at.slot] = 0.0;
         return None;
     }
-    p.untouched[i] = false;
-    let w = Vec2::new(p.vx[i], p.vy[i]) - u;
-    let spin = radius * p.omega[i];
-    let (f, ft) = m.force(overlap, n, w, spin, dt, &mut p.wall_xi[i][slot]);
-    p.fx[i] += f.x;
-    p.fy[i] += f.y;
-    p.tq[i] += radius * ft;
+    c.untouched[i] = false;
+    let w = Vec2::new(c.vx[i], c.vy[i]) - at.u;
+    let spin = radius * c.omega[i];
+    let (f, ft) = m.force(at.overlap, at.n, w, spin, dt, &mut c.wall_xi[i][at.slot]);
+    c.fx[i] += f.x;
+    c.fy[i] += f.y;
+    c.tq[i] += radius * ft;
     Some(f)
 }

@@ -331,14 +331,32 @@ pub fn kick(p: &mut Particles, n: usize, cuts: &Cuts, half_dt_m: f64, half_dt_i:
     );
     let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
     team::run_homed(parts, &cuts.homes(nchunks), |c, (vx, vy, om)| {
-        // Every slice of one length: no bounds check in the loop, which vectorises.
         let (lo, len) = (c * CHUNK, vx.len());
-        let (vy, om) = (&mut vy[..len], &mut om[..len]);
-        let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
-        for k in 0..len {
-            vx[k] += half_dt_m * fx[k];
-            vy[k] += half_dt_m * fy[k];
-            om[k] += half_dt_i * tq[k];
-        }
+        kick_chunk(
+            (vx, vy, om),
+            (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]),
+            half_dt_m,
+            half_dt_i,
+        );
     });
+}
+
+/// The second half kick of one run of discs: v += ½Δt·F/m, ω += ½Δt·τ/I, for the discs of
+/// `v` = (v1, v2, ω) [m/s, rad/s] from `f` = (F1, F2, τ) [N, N·m] (the runs at least as long).
+pub fn kick_chunk(
+    v: (&mut [f64], &mut [f64], &mut [f64]),
+    f: (&[f64], &[f64], &[f64]),
+    half_dt_m: f64,
+    half_dt_i: f64,
+) {
+    let (vx, vy, om) = v;
+    // Every slice of one length: no bounds check in the loop, which vectorises.
+    let len = vx.len();
+    let (vy, om) = (&mut vy[..len], &mut om[..len]);
+    let (fx, fy, tq) = (&f.0[..len], &f.1[..len], &f.2[..len]);
+    for k in 0..len {
+        vx[k] += half_dt_m * fx[k];
+        vy[k] += half_dt_m * fy[k];
+        om[k] += half_dt_i * tq[k];
+    }
 }

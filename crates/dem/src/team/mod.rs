@@ -18,7 +18,7 @@ use std::sync::{Arc, Mutex};
 
 mod parts;
 
-pub use parts::{Each, Parts, Strided};
+pub use parts::{Each, Parts, Runs, Strided};
 
 /// A task as the members see it: member t calls it with t.
 type Task = dyn Fn(usize) + Sync;

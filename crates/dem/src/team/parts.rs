@@ -111,6 +111,51 @@ impl<'a, T: Send> Parts for Each<'a, T> {
     }
 }
 
+/// The runs `bounds[i]..bounds[i + 1]` of a mutable slice: runs of different lengths, such as
+/// the candidates of a plane that lie in each chunk of discs.
+pub struct Runs<'a, T> {
+    ptr: *mut T,
+    bounds: &'a [u32],
+    _borrow: PhantomData<&'a mut [T]>,
+}
+
+// SAFETY: as for `Strided`: mutable access only through `part`, each index once, and the runs
+// of different indices are disjoint because the bounds never decrease (checked in `new`).
+unsafe impl<T: Send> Sync for Runs<'_, T> {}
+
+impl<'a, T> Runs<'a, T> {
+    /// The runs of `slice` between consecutive `bounds` (non-decreasing, the last at most
+    /// `slice.len()`; panics otherwise: a caller's bug).
+    pub fn new(slice: &'a mut [T], bounds: &'a [u32]) -> Self {
+        assert!(
+            bounds.windows(2).all(|w| w[0] <= w[1])
+                && bounds.last().is_none_or(|&b| b as usize <= slice.len()),
+            "run bounds must not decrease nor pass the end ({} elements)",
+            slice.len()
+        );
+        Runs {
+            ptr: slice.as_mut_ptr(),
+            bounds,
+            _borrow: PhantomData,
+        }
+    }
+}
+
+impl<'a, T: Send> Parts for Runs<'a, T> {
+    type Item = &'a mut [T];
+
+    fn count(&self) -> usize {
+        self.bounds.len().saturating_sub(1)
+    }
+
+    unsafe fn part(&self, i: usize) -> &'a mut [T] {
+        let (lo, hi) = (self.bounds[i] as usize, self.bounds[i + 1] as usize);
+        // SAFETY: `lo <= hi <= len` (checked in `new`), so the run lies inside the slice
+        // borrowed for 'a; the caller takes part i once only, and other runs are disjoint.
+        unsafe { std::slice::from_raw_parts_mut(self.ptr.add(lo), hi - lo) }
+    }
+}
+
 /// Tuples of parts are parts: part i of each, as many as the shortest has.
 macro_rules! tuple_parts {
     ($($name:ident $idx:tt),+) => {
@@ -168,6 +213,24 @@ mod tests {
         assert_eq!(run.len(), 4);
         *one = 7;
         assert_eq!(b, vec![0, 7, 0]);
+    }
+
+    #[test]
+    fn runs_follow_their_bounds() {
+        let mut v: Vec<u32> = (0..6).collect();
+        let bounds = [0, 2, 2, 5];
+        let r = Runs::new(&mut v, &bounds);
+        assert_eq!(r.count(), 3);
+        // SAFETY: each index taken once.
+        let runs: Vec<Vec<u32>> = (0..3).map(|i| unsafe { r.part(i) }.to_vec()).collect();
+        assert_eq!(runs, vec![vec![0, 1], vec![], vec![2, 3, 4]]);
+    }
+
+    #[test]
+    #[should_panic(expected = "must not decrease")]
+    fn decreasing_bounds_are_refused() {
+        let mut v = vec![0u8; 8];
+        let _ = Runs::new(&mut v, &[0, 4, 3]);
     }
 
     #[test]
