@@ -207,11 +207,7 @@ impl NeighborList {
         let rows = (0, (cell_start.len() - 1) / g.nx - 1);
         // Each chunk's rows by the member that takes the chunk in the step's loops (its home
         // run of the cuts, less the kept chunks), so the lists are built where they are read.
-        let homes: Vec<_> = cuts
-            .homes(nchunks)
-            .into_iter()
-            .map(|r| r.start.max(kept) - kept..r.end.max(kept) - kept)
-            .collect();
+        let homes = super::prep::homes_from(cuts, kept, nchunks);
         team::run_homed(Each::new(&mut self.chunks[kept..]), &homes, |c, chunk| {
             let c = kept + c;
             let lo = c * CHUNK;

@@ -25,6 +25,7 @@
 
 mod build;
 mod partial;
+mod prep;
 
 pub use partial::{Span, PARTIAL_MOVED};
 
@@ -256,18 +257,12 @@ impl NeighborList {
         };
         let (lo, r0) = (span.rows_from.min(n), span.reset_from.min(n));
         debug_assert!(lo.is_multiple_of(CHUNK) && lo <= r0);
-        if let Some(w) = period {
-            for x in p.x[r0..n].iter_mut() {
-                *x = x.rem_euclid(w);
-            }
-        }
-        // Binned (and listed) by the reference positions; the reset discs' are their current ones.
-        p.x_ref[r0..n].copy_from_slice(&p.x[r0..n]);
-        p.y_ref[r0..n].copy_from_slice(&p.y[r0..n]);
-        // The grid spans every disc from `lo`, tail included, so that the cells and hence every
-        // list are exactly those of a rebuild that looks at all of them.
-        self.grid = self.make_grid(p, lo, n, period)?;
-        self.bin(p, lo, n);
+        // Binned (and listed) by the reference positions; the reset discs' are their current
+        // ones. The grid spans every disc from `lo`, tail included, so that the cells and hence
+        // every list are exactly those of a rebuild that looks at all of them.
+        let bounds = prep::reset_and_bound(p, (lo, r0, n), period, cuts);
+        self.grid = self.make_grid(p.n_local - lo, bounds, period)?;
+        self.bin(p, lo, n, cuts);
         let skin_m = self.mobile_skin(period);
         let longer = skin_m > self.skin;
         // Only with the longer skin can a disc be mobile.
@@ -281,21 +276,23 @@ impl NeighborList {
         // The kept discs keep their flags (none is frozen when the span comes from
         // `partial_span`; counted all the same).
         let mut frozen = n_all - n + p.frozen[..r0].iter().filter(|&&f| f).count();
-        let reference = motion.reference;
-        let thr = self.mobile_speed * (motion.free - reference).norm();
+        let thr = self.mobile_speed * (motion.free - motion.reference).norm();
         let thr2 = if longer { thr * thr } else { f64::INFINITY };
         let nx = self.grid.nx;
-        for i in r0..n {
-            let f = p.untouched[i] && p.y[i] > frozen_above;
-            let (dvx, dvy) = (p.vx[i] - reference.x, p.vy[i] - reference.y);
-            // The cell binned for this disc (`cell_of` is indexed by the index at binning,
-            // less `lo`).
-            let old_i = if sorted { self.perm[i] as usize } else { i };
-            let above = self.col_above[self.cell_of[old_i - lo] as usize % nx];
-            p.frozen[i] = f;
-            p.mobile[i] = !f && (dvx * dvx + dvy * dvy > thr2 || p.y[i] > above);
-            frozen += f as usize;
-        }
+        let (perm, cell_of, col_above) = (&self.perm, &self.cell_of, &self.col_above);
+        // The depth rule's height for disc i, by the cell binned for it (`cell_of` is indexed
+        // by the index at binning, less `lo`).
+        let above = |i: usize| {
+            let old_i = if sorted { perm[i] as usize } else { i };
+            col_above[cell_of[old_i - lo] as usize % nx]
+        };
+        let classes = prep::Classes {
+            frozen_above,
+            reference: motion.reference,
+            thr2,
+            above: &above,
+        };
+        frozen += prep::classify(p, (r0, n), &classes, cuts);
         self.frozen = frozen;
         self.gather_cells(p, lo, n, sorted);
         self.build_lists(p, lo, n, sorted, skin_m, cuts);
@@ -349,25 +346,16 @@ impl NeighborList {
         self.builds.is_multiple_of(SORT_EVERY)
     }
 
-    /// The grid over the reference positions of discs `lo..n` and the current ones of the tail
-    /// (`n..n_local`).
+    /// The grid over `bounds` [x_min, x_max, y_min, y_max] [m] of `count` discs (the reference
+    /// positions of discs `lo..n` and the current ones of the tail, see
+    /// `prep::reset_and_bound`).
     fn make_grid(
         &self,
-        p: &Particles,
-        lo: usize,
-        n: usize,
+        count: usize,
+        bounds: [f64; 4],
         period: Option<f64>,
     ) -> Result<Grid, DemError> {
-        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        let (xs, ys) = (&p.x_ref[lo..n], &p.y_ref[lo..n]);
-        let (xt, yt) = (&p.x[n..p.n_local], &p.y[n..p.n_local]);
-        for (&x, &y) in xs.iter().zip(ys).chain(xt.iter().zip(yt)) {
-            xmin = xmin.min(x);
-            xmax = xmax.max(x);
-            ymin = ymin.min(y);
-            ymax = ymax.max(y);
-        }
-        let count = p.n_local - lo;
+        let [mut xmin, mut xmax, mut ymin, mut ymax] = bounds;
         if count == 0 {
             (xmin, xmax, ymin, ymax) = (0.0, 0.0, 0.0, 0.0);
         }
@@ -418,16 +406,29 @@ impl NeighborList {
     /// Counting sort of discs `lo..n` by the cell of their reference position (stable, so
     /// deterministic): `perm` lists them in cell order, `cell_start` where each cell's run
     /// begins, `cell_of[i − lo]` disc i's cell.
-    fn bin(&mut self, p: &Particles, lo: usize, n: usize) {
+    fn bin(&mut self, p: &Particles, lo: usize, n: usize, cuts: &crate::team::Cuts) {
         let g = self.grid;
         self.cell_of.clear();
-        self.cell_of.extend((lo..n).map(|i| {
-            let (cx, cy) = g.cell_xy(p.x_ref[i], p.y_ref[i]);
-            (cy * g.nx + cx) as u32
-        }));
+        self.cell_of.resize(n - lo, 0);
+        let (xr, yr) = (&p.x_ref[..], &p.y_ref[..]);
+        // The cells by the team, each member its chunks; the highest cell with them.
+        let top = crate::team::run_homed_fold(
+            crate::team::Strided::chunks(&mut self.cell_of, CHUNK),
+            &prep::homes_from(cuts, lo / CHUNK, n.div_ceil(CHUNK)),
+            || 0u32,
+            |top, c, cells| {
+                let base = lo + c * CHUNK;
+                for (k, cell) in cells.iter_mut().enumerate() {
+                    let (cx, cy) = g.cell_xy(xr[base + k], yr[base + k]);
+                    *cell = (cy * g.nx + cx) as u32;
+                    *top = (*top).max(*cell);
+                }
+            },
+            u32::max,
+        );
         // Only the rows up to two above the highest binned disc can be read by the list build
         // (the grid also spans the tail, which is not binned).
-        let top_row = self.cell_of.iter().max().map_or(0, |&c| c as usize / g.nx);
+        let top_row = top as usize / g.nx;
         let ncell = ((top_row + 3) * g.nx).min(g.nx * g.ny);
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
