@@ -16,8 +16,8 @@
 
 use crate::boundary::Lateral;
 use crate::neighbor::CHUNK;
+use crate::team::{self, Strided};
 use crate::world::World;
-use rayon::prelude::*;
 
 impl World {
     /// Index where the tail begins (`n_local` when there is none).
@@ -54,25 +54,28 @@ impl World {
         let (lo, n) = (self.tail, self.particles.n_local);
         let p = &mut self.particles;
         // Tail discs have vx = +0 exactly (eligibility and the +0 kick), so x + Δt·vx = x: only
-        // x2 moves.
-        p.y[lo..n]
-            .par_chunks_mut(CHUNK)
-            .zip(p.vy[lo..n].par_chunks(CHUNK))
-            .for_each(|(y, vy)| {
-                // Blocks of 64 discs, the steps outside the discs: the additions of one disc stay
-                // in order, those of different discs vectorise.
-                for (yb, vb) in y.chunks_mut(64).zip(vy.chunks(64)) {
-                    let mut c = [0.0f64; 64];
-                    for (ci, v) in c.iter_mut().zip(vb) {
-                        *ci = dt * v;
-                    }
-                    for _ in 0..lag {
-                        for (yi, ci) in yb.iter_mut().zip(&c) {
-                            *yi += ci;
-                        }
+        // x2 moves. By the team (outside a step too), the tail's chunks cut evenly: each disc's
+        // additions are its own, so the grouping changes nothing.
+        let (y, vy) = (&mut p.y[lo..n], &p.vy[lo..n]);
+        let count = y.len().div_ceil(CHUNK);
+        let m = team::members();
+        let homes: Vec<_> = (0..m).map(|t| t * count / m..(t + 1) * count / m).collect();
+        team::run_homed(Strided::chunks(y, CHUNK), &homes, |c, y| {
+            let vy = &vy[c * CHUNK..c * CHUNK + y.len()];
+            // Blocks of 64 discs, the steps outside the discs: the additions of one disc stay
+            // in order, those of different discs vectorise.
+            for (yb, vb) in y.chunks_mut(64).zip(vy.chunks(64)) {
+                let mut c = [0.0f64; 64];
+                for (ci, v) in c.iter_mut().zip(vb) {
+                    *ci = dt * v;
+                }
+                for _ in 0..lag {
+                    for (yi, ci) in yb.iter_mut().zip(&c) {
+                        *yi += ci;
                     }
                 }
-            });
+            }
+        });
     }
 
     /// Whether disc `i` may sit in the tail.
