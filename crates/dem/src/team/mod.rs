@@ -84,8 +84,9 @@ thread_local! {
 ///
 /// While `f` runs, every other worker of the pool joins the team and stays awake: it runs the
 /// team's tasks as they are posted, and between them now and then looks for rayon work
-/// (`rayon::yield_now`, which runs the rebuild's parallel loops), instead of going to sleep
-/// between loops: on a VM waking a sleeping worker can cost as much as a loop. The idle workers
+/// (`rayon::yield_now`: the caller's own rayon loops between steps, such as the chunked sums
+/// of `World::kinetic_energy`), instead of going to sleep between loops: on a VM waking a
+/// sleeping worker can cost as much as a loop. The idle workers
 /// therefore use their CPUs fully, as MPI ranks polling do. Results do not depend on the team
 /// (the same fixed chunks, reduced in the same order).
 pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
