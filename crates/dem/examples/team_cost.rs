@@ -37,7 +37,7 @@ fn main() {
                 let t = Instant::now();
                 for _ in 0..reps {
                     let parts = Strided::chunks(&mut v[0][..], CHUNK);
-                    team::run_homed(parts, &homes, |c, x| {
+                    team::run_homed(parts, homes.iter().cloned(), |c, x| {
                         std::hint::black_box((c, x.len()));
                     });
                 }
@@ -52,7 +52,7 @@ fn main() {
                         Strided::chunks(&mut vy[..], CHUNK),
                         Strided::chunks(&mut om[..], CHUNK),
                     );
-                    team::run_homed(parts, &homes, |c, (vx, vy, om)| {
+                    team::run_homed(parts, homes.iter().cloned(), |c, (vx, vy, om)| {
                         let (lo, len) = (c * CHUNK, vx.len());
                         let (vy, om) = (&mut vy[..len], &mut om[..len]);
                         let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);

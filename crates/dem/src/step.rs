@@ -335,7 +335,7 @@ impl Pipeline {
         );
         let found = team::run_homed_fold(
             parts,
-            &self.cuts.homes(pass.nchunks),
+            self.cuts.homes(pass.nchunks),
             PlaneFound::default,
             |found, c, ((vx, vy, om), (fx, fy, tq), wall_xi, untouched, (pt, pl, pr))| {
                 let lo = c * CHUNK;

@@ -59,8 +59,8 @@ impl World {
         let (y, vy) = (&mut p.y[lo..n], &p.vy[lo..n]);
         let count = y.len().div_ceil(CHUNK);
         let m = team::members();
-        let homes: Vec<_> = (0..m).map(|t| t * count / m..(t + 1) * count / m).collect();
-        team::run_homed(Strided::chunks(y, CHUNK), &homes, |c, y| {
+        let homes = (0..m).map(|t| t * count / m..(t + 1) * count / m);
+        team::run_homed(Strided::chunks(y, CHUNK), homes, |c, y| {
             let vy = &vy[c * CHUNK..c * CHUNK + y.len()];
             // Blocks of 64 discs, the steps outside the discs: the additions of one disc stay
             // in order, those of different discs vectorise.

@@ -128,7 +128,7 @@ impl Walls {
             }
             self.bounds_for = nchunks;
         }
-        let width = match self.lateral {
+        let walls = match self.lateral {
             Lateral::Walls { width } => Some(width),
             _ => None,
         };
@@ -144,9 +144,16 @@ impl Walls {
             bounds,
             offset: [0, lists[0].len(), lists[0].len() + lists[1].len()],
             models: [&self.target_model, &self.side_model, &self.side_model],
-            width,
-            planes: if width.is_some() { 3 } else { 1 },
-            target: (target.y, target.v),
+            width: walls.unwrap_or(f64::INFINITY),
+            planes: if walls.is_some() { 3 } else { 1 },
+            target_y: target.y,
+            normals: [
+                Vec2::new(0.0, -1.0),
+                Vec2::new(-1.0, 0.0),
+                Vec2::new(1.0, 0.0),
+            ],
+            // The target plane moves at (0, v_t); the side walls are still.
+            speeds: [Vec2::new(0.0, target.v), Vec2::ZERO, Vec2::ZERO],
             radius,
             dt,
             cover,
@@ -205,10 +212,15 @@ pub struct PlanePass<'w> {
     /// Where each list's candidates come in the order of the serial pass (target, left, right).
     offset: [usize; 3],
     models: [&'w ContactModel; 3],
-    width: Option<f64>,
+    /// The column's width [m] (no side walls: only the target's list is looked at).
+    width: f64,
+    /// Lists looked at: the target's, and the side walls' when there are some.
     planes: usize,
-    /// The target's height [m] and x2 velocity [m/s].
-    target: (f64, f64),
+    /// The target's height [m].
+    target_y: f64,
+    /// Per plane, its normal from the disc and its velocity [m/s].
+    normals: [Vec2; 3],
+    speeds: [Vec2; 3],
     radius: f64,
     dt: f64,
     /// Discs covered (every candidate lies below): at least the `n` asked for.
@@ -254,29 +266,22 @@ impl PlanePass<'_> {
         found: &mut PlaneFound,
     ) {
         let base = c * CHUNK;
-        let normals = [
-            Vec2::new(0.0, -1.0),
-            Vec2::new(-1.0, 0.0),
-            Vec2::new(1.0, 0.0),
-        ];
-        // The target plane moves at (0, v_t); the side walls are still.
-        let speeds = [Vec2::new(0.0, self.target.1), Vec2::ZERO, Vec2::ZERO];
         for (s, push) in pushes.into_iter().enumerate().take(self.planes) {
             let first = self.bounds[s][c] as usize;
             for (k, f_y) in push.iter_mut().enumerate() {
                 let i = self.lists[s][first + k] as usize - base;
                 let gap = match s {
-                    WALL_TARGET => ch.y[i] - self.target.0,
+                    WALL_TARGET => ch.y[i] - self.target_y,
                     WALL_LEFT => ch.x[i],
-                    _ => self.width.unwrap_or(f64::INFINITY) - ch.x[i],
+                    _ => self.width - ch.x[i],
                 };
                 let overlap = self.radius - gap;
                 let at = Contact {
                     i,
                     slot: s,
                     overlap,
-                    n: normals[s],
-                    u: speeds[s],
+                    n: self.normals[s],
+                    u: self.speeds[s],
                 };
                 *f_y = match plane(self.models[s], ch, at, self.radius, self.dt) {
                     Some(f) => {

@@ -292,7 +292,7 @@ pub fn kick_drift(
             },
         );
     };
-    team::run_homed_fold(parts, &homes, DriftStat::default, chunk, merge)
+    team::run_homed_fold(parts, homes, DriftStat::default, chunk, merge)
 }
 
 /// The outcome of two runs of discs together (min, max, or and first index: the same whatever
@@ -330,7 +330,7 @@ pub fn kick(p: &mut Particles, n: usize, cuts: &Cuts, half_dt_m: f64, half_dt_i:
         Strided::chunks(&mut omega[..n], CHUNK),
     );
     let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
-    team::run_homed(parts, &cuts.homes(nchunks), |c, (vx, vy, om)| {
+    team::run_homed(parts, cuts.homes(nchunks), |c, (vx, vy, om)| {
         let (lo, len) = (c * CHUNK, vx.len());
         kick_chunk(
             (vx, vy, om),

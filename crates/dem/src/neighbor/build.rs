@@ -208,7 +208,7 @@ impl NeighborList {
         // Each chunk's rows by the member that takes the chunk in the step's loops (its home
         // run of the cuts, less the kept chunks), so the lists are built where they are read.
         let homes = super::prep::homes_from(cuts, kept, nchunks);
-        team::run_homed(Each::new(&mut self.chunks[kept..]), &homes, |c, chunk| {
+        team::run_homed(Each::new(&mut self.chunks[kept..]), homes, |c, chunk| {
             let c = kept + c;
             let lo = c * CHUNK;
             let hi = (lo + CHUNK).min(n_all);

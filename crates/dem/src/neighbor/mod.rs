@@ -414,7 +414,7 @@ impl NeighborList {
         // The cells by the team, each member its chunks; the highest cell with them.
         let top = crate::team::run_homed_fold(
             crate::team::Strided::chunks(&mut self.cell_of, CHUNK),
-            &prep::homes_from(cuts, lo / CHUNK, n.div_ceil(CHUNK)),
+            prep::homes_from(cuts, lo / CHUNK, n.div_ceil(CHUNK)),
             || 0u32,
             |top, c, cells| {
                 let base = lo + c * CHUNK;

@@ -12,11 +12,13 @@ use crate::team::{self, Cuts, Strided};
 
 /// The home runs of `cuts` among chunks `kept..nchunks`, numbered from `kept` (for arrays that
 /// begin at disc `kept · CHUNK`).
-pub(super) fn homes_from(cuts: &Cuts, kept: usize, nchunks: usize) -> Vec<Range<usize>> {
+pub(super) fn homes_from(
+    cuts: &Cuts,
+    kept: usize,
+    nchunks: usize,
+) -> impl Iterator<Item = Range<usize>> + '_ {
     cuts.homes(nchunks.max(kept))
-        .into_iter()
-        .map(|r| r.start.max(kept) - kept..r.end.max(kept) - kept)
-        .collect()
+        .map(move |r| r.start.max(kept) - kept..r.end.max(kept) - kept)
 }
 
 /// Wrap discs `r0..n` into the period (if any) and set their references to their current
@@ -43,7 +45,7 @@ pub(super) fn reset_and_bound(
     let empty = || [f64::MAX, f64::MIN, f64::MAX, f64::MIN];
     team::run_homed_fold(
         parts,
-        &cuts.homes(n_all.div_ceil(CHUNK)),
+        cuts.homes(n_all.div_ceil(CHUNK)),
         empty,
         |b, c, (x, xr, yr)| {
             if c < first {
@@ -112,7 +114,7 @@ pub(super) fn classify(
     let reference = classes.reference;
     team::run_homed_fold(
         parts,
-        &cuts.homes(n.div_ceil(CHUNK)),
+        cuts.homes(n.div_ceil(CHUNK)),
         || 0usize,
         |count, c, (fz, mb)| {
             let base = c * CHUNK;

@@ -95,17 +95,15 @@ pub fn pair_forces(
             let u0 = cuts.chunks(t, nchunks).start.div_ceil(unit);
             u0.saturating_sub(colour).div_ceil(colours).min(ngroups)
         };
-        let homes: Vec<std::ops::Range<usize>> = (0..cuts.members())
-            .map(|t| {
-                let g0 = if t == 0 { 0 } else { first(t) };
-                let g1 = if t + 1 == cuts.members() {
-                    ngroups
-                } else {
-                    first(t + 1)
-                };
-                g0..g1.max(g0)
-            })
-            .collect();
+        let homes = (0..cuts.members()).map(|t| {
+            let g0 = if t == 0 { 0 } else { first(t) };
+            let g1 = if t + 1 == cuts.members() {
+                ngroups
+            } else {
+                first(t + 1)
+            };
+            g0..g1.max(g0)
+        });
         // Group g: its writer unit's lists and stats, and its shares.
         let from = (colour * unit).min(nchunks);
         let stride = colours * unit;
@@ -118,7 +116,7 @@ pub fn pair_forces(
             Strided::new(&mut untouched[..n], lo, span, span),
         );
         debug_assert_eq!(parts.count(), ngroups);
-        team::run_homed(parts, &homes, |g, (lists, stats, fx, fy, tq, untouched)| {
+        team::run_homed(parts, homes, |g, (lists, stats, fx, fy, tq, untouched)| {
             let gbase = lo + g * span;
             if colour == 0 {
                 // No unit has written to this group yet, and none of a later colour will

@@ -336,26 +336,23 @@ fn claims(runs: &[Home], me: usize, mut work: impl FnMut(usize)) {
 
 /// The team's runs set to `homes`, which must cut `0..n` into consecutive runs (panics
 /// otherwise: every part must be handed out once). Runs beyond the team's size join the last.
-fn set_runs<'t>(team: &'t Team, homes: &[Range<usize>], n: usize) -> &'t [Home] {
+fn set_runs(team: &Team, homes: impl IntoIterator<Item = Range<usize>>, n: usize) -> &[Home] {
     assert!(n < u32::MAX as usize, "{n} parts");
-    let mut at = 0;
+    let (mut at, mut k, mut last) = (0, 0, 0);
     for h in homes {
         assert!(
             h.start == at && h.end >= h.start,
-            "the home runs {homes:?} must cut 0..{n} into consecutive runs"
+            "home run {h:?} after one ending at {at}: the runs must cut 0..{n} into consecutive runs"
         );
+        if k < team.homes.len() {
+            team.homes[k].set(&h);
+            (last, k) = (h.start, k + 1);
+        } else {
+            team.homes[k - 1].set(&(last..h.end));
+        }
         at = h.end;
     }
-    assert_eq!(at, n, "the home runs {homes:?} must cover 0..{n}");
-    let k = homes.len().min(team.homes.len()).max(1);
-    for (run, h) in team.homes[..k].iter().zip(homes) {
-        run.set(h);
-    }
-    if homes.len() > k {
-        team.homes[k - 1].set(&(homes[k - 1].start..n));
-    } else if homes.is_empty() {
-        team.homes[0].set(&(0..n));
-    }
+    assert_eq!(at, n, "the home runs must cover 0..{n}, they end at {at}");
     &team.homes[..k]
 }
 
@@ -377,8 +374,13 @@ fn team_of_caller() -> Option<(Arc<Team>, usize)> {
 /// data in its cache); where it does not, only the parts on either side of where two members
 /// meet change hands. Every part runs once, whatever the number of members; each member takes
 /// its parts of the arrays itself (`parts.rs`). Panics in `f` reach the caller once every part
-/// has run. Outside a team (or with one member), the parts run in order on the caller.
-pub fn run_homed<P: Parts>(parts: P, homes: &[Range<usize>], f: impl Fn(usize, P::Item) + Sync) {
+/// has run. Outside a team (or with one member), the parts run in order on the caller. The
+/// homes come as an iterator, so that a loop of the step allocates nothing.
+pub fn run_homed<P: Parts>(
+    parts: P,
+    homes: impl IntoIterator<Item = Range<usize>>,
+    f: impl Fn(usize, P::Item) + Sync,
+) {
     let n = parts.count();
     let team = team_of_caller().filter(|_| n > 1);
     let Some((team, _)) = team else {
@@ -404,7 +406,7 @@ pub fn run_homed<P: Parts>(parts: P, homes: &[Range<usize>], f: impl Fn(usize, P
 /// minimum, a maximum, a logical or) for the result not to depend on the team.
 pub fn run_homed_fold<P: Parts, A: Send>(
     parts: P,
-    homes: &[Range<usize>],
+    homes: impl IntoIterator<Item = Range<usize>>,
     init: impl Fn() -> A + Sync,
     f: impl Fn(&mut A, usize, P::Item) + Sync,
     merge: impl Fn(A, A) -> A + Sync,
@@ -487,10 +489,8 @@ impl Cuts {
     }
 
     /// Every member's chunks among `nchunks` (the home runs of [`run_homed`]).
-    pub fn homes(&self, nchunks: usize) -> Vec<Range<usize>> {
-        (0..self.members())
-            .map(|t| self.chunks(t, nchunks))
-            .collect()
+    pub fn homes(&self, nchunks: usize) -> impl Iterator<Item = Range<usize>> + '_ {
+        (0..self.members()).map(move |t| self.chunks(t, nchunks))
     }
 }
 
@@ -536,8 +536,9 @@ mod tests {
             // count of parts is folded.
             let run = |v: &mut Vec<usize>| {
                 v.iter_mut().for_each(|x| *x = 1);
-                run_homed(Each::new(v), &homes, |i, x| *x += 10 * i);
-                run_homed_fold(Each::new(v), &homes, || 0, |k, _, _| *k += 1, |a, b| a + b)
+                run_homed(Each::new(v), homes.clone(), |i, x| *x += 10 * i);
+                let count = |k: &mut usize, _, _| *k += 1;
+                run_homed_fold(Each::new(v), homes.clone(), || 0, count, |a, b| a + b)
             };
             let mut v = vec![0; parts];
             assert_eq!(pool.install(|| run(&mut v)), parts);
@@ -568,7 +569,7 @@ mod tests {
                     std::hint::spin_loop();
                 }
                 let mut v = vec![0u8; 8];
-                run_homed(Each::new(&mut v), &[0..5, 3..8], |_, x| *x += 1);
+                run_homed(Each::new(&mut v), [0..5, 3..8], |_, x| *x += 1);
             })
         });
     }
