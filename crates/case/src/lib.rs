@@ -2,6 +2,8 @@
 //! the three boundary-value problems of the paper (A: fixed target, B: free target, C:
 //! unconstrained column) built on the `dem` engine, and the observables of spec §5.
 
+#![forbid(unsafe_code)]
+
 pub mod checkpoint;
 pub mod error;
 pub mod foam_model;

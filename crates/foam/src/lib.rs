@@ -43,6 +43,8 @@
 //! assert!(ode.history.final_target_impulse() / i0 > 0.49);
 //! ```
 
+#![forbid(unsafe_code)]
+
 pub mod closed;
 pub mod error;
 pub mod fe;

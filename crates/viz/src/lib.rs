@@ -14,6 +14,8 @@
 //! Nothing here panics on bad data: NaNs are skipped, zero ranges padded,
 //! and impossible requests return a [`VizError`].
 
+#![forbid(unsafe_code)]
+
 mod clip;
 pub mod colormap;
 pub mod dump;
