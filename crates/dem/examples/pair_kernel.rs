@@ -55,17 +55,17 @@ fn main() {
     pool.install(|| dem::on_pool(|| {
         // The pool's other threads join the team as they start.
         let wait = Instant::now();
-        while dem::team::members() < threads && wait.elapsed().as_secs_f64() < 1.0 {
+        while dem::team_members() < threads && wait.elapsed().as_secs_f64() < 1.0 {
             std::hint::spin_loop();
         }
         // Each thread its run of chunks, by the step's own estimate (from the touching counts of
         // the previous pass, as a step does).
-        let mut cuts = dem::team::Cuts::default();
+        let mut cuts = dem::Cuts::default();
         let mut times = Vec::new();
         for _ in 0..15 {
             cuts.balance(
                 pairs::chunk_costs(kernel, &w.neighbors.chunks, &stats, n),
-                dem::team::members(),
+                dem::team_members(),
             );
             let reps = scale(400);
             let t = Instant::now();

@@ -19,7 +19,7 @@ pub mod particles;
 pub mod simd;
 pub mod step;
 mod tail;
-pub mod team;
+mod team;
 pub mod world;
 
 pub use boundary::{Lateral, Target, TargetKind};
@@ -29,5 +29,5 @@ pub use math::{Vec2, DIM};
 pub use particles::{Disc, Particles};
 pub use simd::Kernel;
 pub use step::{Counters, Pipeline, StageTimers, Stale};
-pub use team::on_pool;
+pub use team::{members as team_members, on_pool, Cuts};
 pub use world::{Impulses, Surface, World, WorldSpec};

@@ -94,7 +94,7 @@ fn every_rebuild_carries_each_contact_history_exactly() {
                         n,
                         motion,
                         neighbor::Span::FULL,
-                        &dem::team::Cuts::default(),
+                        &dem::Cuts::default(),
                     )
                     .unwrap();
                 assert_eq!(histories(&c), before, "periodic {period:?}, step {k}");

@@ -159,7 +159,7 @@ fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
             D,
             period,
             w.dt,
-            &dem::team::Cuts::default(),
+            &dem::Cuts::default(),
             &mut stats,
         );
     }

@@ -14,11 +14,13 @@ use std::cell::{Cell, RefCell};
 use std::ops::Range;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicPtr, AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 mod parts;
+mod signal;
 
-pub use parts::{Each, Parts, Runs, Strided};
+pub(crate) use parts::{Each, Parts, Runs, Strided};
+use signal::Bell;
 
 /// A task as the members see it: member t calls it with t.
 type Task = dyn Fn(usize) + Sync;
@@ -35,20 +37,28 @@ struct Post {
     task: AtomicPtr<&'static Task>,
 }
 
-/// A cache line of its own for one helper's progress, written only by that helper.
+/// A cache line of its own for one helper: its progress, written only by that helper, and its
+/// bell, which the leader rings after each post.
 #[repr(align(128))]
-struct Done(AtomicU64);
+struct Done {
+    /// The epoch of the last post this helper has finished.
+    epoch: AtomicU64,
+    /// Set by the helper when it joins, before it first waits.
+    bell: OnceLock<Bell>,
+}
 
 /// The team of one loop of steps ([`on_pool`]): its leader (member 0, the thread running the
 /// loop) posts tasks, the helpers that have joined run them.
 ///
 /// A post and its completion cost one exchange of cache lines each way: the leader writes
-/// the post's line, each helper spinning on it reads it, runs the task and writes the epoch into
-/// its own `done` line, which the leader spins on. (The first version passed the task through
-/// a mutex and counted the helpers down on one shared counter: an empty task cost 3 µs per
-/// post on 2 threads, a cache line's round trip between the cores 0.3–0.5 µs.)
+/// the post's line, each helper waiting on it reads it, runs the task and writes the epoch into
+/// its own `done` line, which the leader waits on. Waiting is a short spin and then a park
+/// (`signal.rs`), so a helper uses no CPU between loops that are far apart (the leader's serial
+/// work: output rows, guards, profiles) nor while the caller is idle.
 struct Team {
     post: Post,
+    /// The leader's bell, rung by each helper when it finishes a post.
+    leader: Bell,
     /// Helper k (member k, from 1) writes the epoch of each post it has finished into
     /// `done[k - 1]`.
     done: Vec<Done>,
@@ -72,8 +82,27 @@ thread_local! {
     /// that took a second helper's job while looking for work would leave the first's tasks
     /// undone while it ran the second's loop).
     static HELPING: Cell<bool> = const { Cell::new(false) };
+    /// Whether this thread is running a team task (as leader or helper): a parallel loop
+    /// started from inside one runs serially on the caller, since the team's post, homes and
+    /// members are taken by the loop that is running.
+    static IN_TASK: Cell<bool> = const { Cell::new(false) };
     /// The team this thread leads, while it runs a loop of steps.
     static LEADS: RefCell<Option<Arc<Team>>> = const { RefCell::new(None) };
+}
+
+/// Sets [`IN_TASK`] for its lifetime and restores it on drop (return or unwind).
+struct InTask(bool);
+
+impl InTask {
+    fn enter() -> Self {
+        InTask(IN_TASK.replace(true))
+    }
+}
+
+impl Drop for InTask {
+    fn drop(&mut self) {
+        IN_TASK.set(self.0);
+    }
 }
 
 /// Run `f` on a worker thread of the rayon pool and return its result, with the pool's other
@@ -82,46 +111,62 @@ thread_local! {
 /// outside thread and waiting (a cross-thread wake-up per loop, several loops per step; case
 /// B1, 8,000 steps, 1 thread: 16.1 -> 13.4 s).
 ///
-/// While `f` runs, every other worker of the pool joins the team and stays awake: it runs the
-/// team's tasks as they are posted, and between them now and then looks for rayon work
-/// (`rayon::yield_now`: the caller's own rayon loops between steps, such as the chunked sums
-/// of `World::kinetic_energy`), instead of going to sleep between loops: on a VM waking a
-/// sleeping worker can cost as much as a loop. The idle workers
-/// therefore use their CPUs fully, as MPI ranks polling do. Results do not depend on the team
-/// (the same fixed chunks, reduced in the same order).
+/// While `f` runs, every other worker of the pool joins the team and runs the team's tasks as
+/// they are posted. A helper that has waited some tens of µs for the next post parks until it
+/// comes, so the team costs no CPU while the leader works alone. Helpers take no other rayon
+/// work meanwhile (a helper that ran the scope's job meant for another worker would keep that
+/// worker out of the team): rayon loops that `f` runs between steps run on the leader. Results do not depend on the
+/// team (the same fixed chunks, reduced in the same order). Called from inside a team (a task,
+/// a helper, or another `on_pool` body) it runs `f` on the caller, without a team of its own.
 pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
-    /// On drop: tells the helpers to stop (so that a panic in `f` does not leave them spinning
-    /// and the scope waiting for them) and restores the worker's flag and team.
+    /// On drop: tells the helpers to stop and wakes them (so that a panic in `f` does not leave
+    /// them waiting and the scope waiting for them), and restores the worker's flag and team.
     struct Finish<'a>(&'a Team, bool, Option<Arc<Team>>);
     impl Drop for Finish<'_> {
         fn drop(&mut self) {
             self.0.stop.store(true, Ordering::Release);
+            for d in &self.0.done {
+                if let Some(bell) = d.bell.get() {
+                    bell.ring();
+                }
+            }
             IN_BODY.set(self.1);
             LEADS.set(self.2.take());
         }
     }
+    let nested = IN_TASK.get() || HELPING.get() || LEADS.with_borrow(|t| t.is_some());
+    if nested && rayon::current_thread_index().is_some() {
+        return f();
+    }
     let threads = rayon::current_num_threads();
-    let team = Arc::new(Team {
-        post: Post {
-            word: AtomicU64::new(0),
-            task: AtomicPtr::new(std::ptr::null_mut()),
-        },
-        done: (1..threads).map(|_| Done(AtomicU64::new(0))).collect(),
-        homes: (0..threads).map(|_| Home::new(&(0..0))).collect(),
-        helpers: AtomicUsize::new(0),
-        panicked: AtomicBool::new(false),
-        panic: Mutex::new(None),
-        stop: AtomicBool::new(false),
-    });
     let mut out = None;
     rayon::scope(|s| {
+        // Made here, on the worker that runs `f`: the leader's bell is for this thread.
+        let team = Arc::new(Team {
+            post: Post {
+                word: AtomicU64::new(0),
+                task: AtomicPtr::new(std::ptr::null_mut()),
+            },
+            leader: Bell::for_current(),
+            done: (1..threads)
+                .map(|_| Done {
+                    epoch: AtomicU64::new(0),
+                    bell: OnceLock::new(),
+                })
+                .collect(),
+            homes: (0..threads).map(|_| Home::new(&(0..0))).collect(),
+            helpers: AtomicUsize::new(0),
+            panicked: AtomicBool::new(false),
+            panic: Mutex::new(None),
+            stop: AtomicBool::new(false),
+        });
         let _finish = Finish(
             &team,
             IN_BODY.replace(true),
             LEADS.replace(Some(team.clone())),
         );
         for _ in 1..threads {
-            let team = &team;
+            let team = team.clone();
             s.spawn(move |_| {
                 // Only a worker outside every body helps: one inside a body (waiting in a join
                 // of its loop of steps) must return to it, or that loop, and any other one
@@ -130,7 +175,7 @@ pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
                     return;
                 }
                 HELPING.set(true);
-                help(team);
+                help(&team);
                 HELPING.set(false);
             });
         }
@@ -139,106 +184,91 @@ pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     out.expect("rayon::scope runs its body")
 }
 
-/// A helper's loop: join the team, run its tasks, look for rayon work now and then in between.
+/// A helper's loop: join the team, run its tasks, wait (spinning, then parked) in between.
 fn help(team: &Team) {
     // The post seen before joining: any post that counts this helper among its members is
     // made after the leader has seen it join, so after this load, and is seen below.
     let mut seen = team.post.word.load(Ordering::Acquire) >> MEMBER_BITS;
     let me = team.helpers.fetch_add(1, Ordering::AcqRel) + 1;
-    if me > team.done.len() {
+    let Some(slot) = team.done.get(me - 1) else {
         // More helpers than the team was made for (cannot happen: one per other worker).
         team.helpers.fetch_sub(1, Ordering::AcqRel);
         return;
-    }
-    let mut idle = 0u32;
-    while !team.stop.load(Ordering::Acquire) {
+    };
+    // A post made before the bell is set is not rung for this helper, but its first check of
+    // the post word comes after this (and after a fence, before it parks: signal.rs).
+    let bell = slot.bell.get_or_init(Bell::for_current);
+    loop {
+        bell.wait(
+            || {
+                team.stop.load(Ordering::Acquire)
+                    || team.post.word.load(Ordering::Acquire) >> MEMBER_BITS != seen
+            },
+            |_| std::hint::spin_loop(),
+        );
         let word = team.post.word.load(Ordering::Acquire);
         let epoch = word >> MEMBER_BITS;
-        if epoch != seen {
-            seen = epoch;
-            // A post made before this helper joined is not for it (the leader counted the
-            // members when it posted, and waits for those only).
-            if me < (word & ((1 << MEMBER_BITS) - 1)) as usize {
-                let task = team.post.task.load(Ordering::Acquire);
-                // SAFETY: the leader stored `task` before the Release store of `word` that was
-                // just read with Acquire, pointing to its reference to the task, which it keeps
-                // alive (and unchanged) until this helper has written `epoch` into its `done`
-                // line below; it posts nothing new before that either (see `run_members`).
-                let task: &Task = unsafe { *task };
-                if let Err(e) = catch_unwind(AssertUnwindSafe(|| task(me))) {
-                    let mut first = team.panic.lock().unwrap_or_else(|e| e.into_inner());
-                    first.get_or_insert(e);
-                    team.panicked.store(true, Ordering::Release);
-                }
-                team.done[me - 1].0.store(epoch, Ordering::Release);
+        if epoch == seen {
+            // Woken by `stop` (checked last: a post made before it is still run).
+            return;
+        }
+        seen = epoch;
+        // A post made before this helper joined is not for it (the leader counted the members
+        // when it posted, and waits for those only).
+        if me < (word & ((1 << MEMBER_BITS) - 1)) as usize {
+            let task = team.post.task.load(Ordering::Acquire);
+            // SAFETY: the leader stored `task` before the Release store of `word` that was just
+            // read with Acquire, pointing to its reference to the task, which it keeps alive
+            // (and unchanged) until this helper has written `epoch` into its `done` line below;
+            // it posts nothing new before that either (see `run_members`).
+            let task: &Task = unsafe { *task };
+            let outcome = {
+                let _in_task = InTask::enter();
+                catch_unwind(AssertUnwindSafe(|| task(me)))
+            };
+            if let Err(e) = outcome {
+                let mut first = team.panic.lock().unwrap_or_else(|e| e.into_inner());
+                first.get_or_insert(e);
+                team.panicked.store(true, Ordering::Release);
             }
-            idle = 0;
-            continue;
-        }
-        // Look for rayon work only every 16th round: it reads the other workers' deques, and
-        // looking every round delayed the response to a post.
-        if idle % 16 == 15 && rayon::yield_now() == Some(rayon::Yield::Executed) {
-            idle = 0;
-        } else {
-            idle = pause(idle);
+            slot.epoch.store(epoch, Ordering::Release);
+            team.leader.ring();
         }
     }
-}
-
-/// One round of waiting: a spin, and every 1024th round the CPU handed to the OS, so that a
-/// team with more threads than the machine has CPUs still moves on (its members take turns).
-/// Returns the next round's count.
-#[inline]
-fn pause(round: u32) -> u32 {
-    if round % 1024 == 1023 {
-        std::thread::yield_now();
-    } else {
-        std::hint::spin_loop();
-    }
-    round.wrapping_add(1)
 }
 
 /// The number of members of the calling thread's team: 1 and the helpers that have joined
-/// (only grows), or 1 outside a loop of steps run by [`on_pool`].
+/// (only grows), or 1 outside a loop of steps run by [`on_pool`] and inside a team task.
 pub fn members() -> usize {
-    LEADS.with_borrow(|t| {
-        t.as_ref()
-            .map_or(1, |t| 1 + t.helpers.load(Ordering::Acquire))
-    })
+    team_of_caller().map_or(1, |(_, m)| m)
 }
 
 /// Call `task(t)` for every member t of the calling thread's team, member t on its own thread
 /// (the same thread for the same t throughout the loop of steps); returns once every call has.
 /// A panic in any call reaches the caller once all have returned.
-fn run_members<'a>(task: &'a (dyn Fn(usize) + Sync + 'a)) {
-    let team = LEADS.with_borrow(|t| t.clone());
-    let Some(team) = team else {
-        return task(0);
-    };
-    let members = 1 + team.helpers.load(Ordering::Acquire);
-    if members == 1 {
-        return task(0);
-    }
+fn run_members<'a>(team: &Team, members: usize, task: &'a (dyn Fn(usize) + Sync + 'a)) {
     /// Waits, on return and on unwind alike, until every helper of the post has finished it.
     struct Wait<'a>(&'a Team, u64, usize);
     impl Drop for Wait<'_> {
         fn drop(&mut self) {
             let Wait(team, epoch, members) = *self;
             for done in &team.done[..members - 1] {
-                let mut round = 0;
-                while done.0.load(Ordering::Acquire) != epoch {
-                    round = pause(round);
-                }
+                team.leader.wait(
+                    || done.epoch.load(Ordering::Acquire) == epoch,
+                    |_| std::hint::spin_loop(),
+                );
             }
         }
     }
     // SAFETY: the reference is given a 'static lifetime only to be handed to the helpers
     // through `team.post`. A helper calls it only for a post that counts it among the members,
     // and writes the post's epoch into its `done` line after its call has returned (or
-    // unwound); `Wait`, dropped before this function returns or unwinds, spins until every
+    // unwound); `Wait`, dropped before this function returns or unwinds, waits until every
     // such helper has. So every call through the reference, and every read of `forever` (on
     // this stack frame, pointed to by `post.task`), ends while `task` is still borrowed; no
     // helper reads `post.task` again before the next post, which stores a new pointer first.
+    // No other post can be made meanwhile: only the leader posts, and a loop started from
+    // inside its task runs serially (`IN_TASK`, `team_of_caller`).
     let forever: &'static Task =
         unsafe { std::mem::transmute::<&'a (dyn Fn(usize) + Sync + 'a), &'static Task>(task) };
     let epoch = (team.post.word.load(Ordering::Relaxed) >> MEMBER_BITS) + 1;
@@ -249,8 +279,14 @@ fn run_members<'a>(task: &'a (dyn Fn(usize) + Sync + 'a)) {
     team.post
         .word
         .store(epoch << MEMBER_BITS | members as u64, Ordering::Release);
+    for done in &team.done[..members - 1] {
+        if let Some(bell) = done.bell.get() {
+            bell.ring();
+        }
+    }
     {
-        let _wait = Wait(&team, epoch, members);
+        let _wait = Wait(team, epoch, members);
+        let _in_task = InTask::enter();
         task(0);
     }
     if team.panicked.load(Ordering::Acquire) {
@@ -356,8 +392,12 @@ fn set_runs(team: &Team, homes: impl IntoIterator<Item = Range<usize>>, n: usize
     &team.homes[..k]
 }
 
-/// The calling thread's team and its members, if it leads one with helpers.
+/// The calling thread's team and its members, if it leads one with helpers and is not inside
+/// one of its tasks.
 fn team_of_caller() -> Option<(Arc<Team>, usize)> {
+    if IN_TASK.get() {
+        return None;
+    }
     LEADS
         .with_borrow(|t| t.clone())
         .map(|t| {
@@ -383,15 +423,16 @@ pub fn run_homed<P: Parts>(
 ) {
     let n = parts.count();
     let team = team_of_caller().filter(|_| n > 1);
-    let Some((team, _)) = team else {
+    let Some(team) = team else {
         for i in 0..n {
             // SAFETY: each index once.
             f(i, unsafe { parts.part(i) });
         }
         return;
     };
+    let (team, members) = team;
     let runs = set_runs(&team, homes, n);
-    run_members(&|me| {
+    run_members(&team, members, &|me| {
         claims(runs, me, |i| {
             // SAFETY: `claims` hands each index of the runs, which cut 0..n (`set_runs`), to
             // one member once; `parts` is this call's own, so no one else asks for any.
@@ -413,7 +454,7 @@ pub fn run_homed_fold<P: Parts, A: Send>(
 ) -> A {
     let n = parts.count();
     let team = team_of_caller().filter(|_| n > 1);
-    let Some((team, _)) = team else {
+    let Some(team) = team else {
         let mut acc = init();
         for i in 0..n {
             // SAFETY: each index once.
@@ -421,9 +462,10 @@ pub fn run_homed_fold<P: Parts, A: Send>(
         }
         return acc;
     };
+    let (team, members) = team;
     let runs = set_runs(&team, homes, n);
     let total: Mutex<Option<A>> = Mutex::new(None);
-    run_members(&|me| {
+    run_members(&team, members, &|me| {
         let mut acc = init();
         claims(runs, me, |i| {
             // SAFETY: as in `run_homed`.
@@ -553,6 +595,144 @@ mod tests {
             });
             assert!(counts.iter().all(|&k| k == parts));
         }
+    }
+
+    /// Runs `f` inside `on_pool` on a pool of `threads`, once every helper has joined.
+    fn with_team<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            on_pool(|| {
+                let wait = std::time::Instant::now();
+                while members() < threads && wait.elapsed().as_secs_f64() < 10.0 {
+                    std::thread::yield_now();
+                }
+                assert_eq!(members(), threads, "the helpers did not join");
+                f()
+            })
+        })
+    }
+
+    #[test]
+    fn a_helpers_panic_reaches_the_caller() {
+        let leader = std::sync::OnceLock::new();
+        let started = AtomicBool::new(false);
+        let got = with_team(2, || {
+            leader.set(std::thread::current().id()).unwrap();
+            catch_unwind(AssertUnwindSafe(|| {
+                let mut v = vec![0u8; 2];
+                run_homed(Each::new(&mut v), [0..1, 1..2], |i, _| {
+                    if std::thread::current().id() != *leader.get().unwrap() {
+                        started.store(true, Ordering::Release);
+                        panic!("helper's part {i}");
+                    }
+                    // The leader's part waits for the helper to take its own, so that the
+                    // panic comes from the helper's thread.
+                    let wait = std::time::Instant::now();
+                    while !started.load(Ordering::Acquire) && wait.elapsed().as_secs() < 10 {
+                        std::thread::yield_now();
+                    }
+                });
+            }))
+        });
+        assert!(started.load(Ordering::Acquire), "the helper ran no part");
+        let e = got.expect_err("the helper's panic did not reach the caller");
+        let msg = e.downcast_ref::<String>().cloned().unwrap_or_default();
+        assert!(msg.starts_with("helper's part"), "{msg}");
+        // The team is usable afterwards (its panic flag was cleared).
+    }
+
+    #[test]
+    fn a_loop_started_inside_a_task_runs_serially_and_correctly() {
+        let (outer, inner) = (12usize, 40usize);
+        let sums = with_team(3, || {
+            let mut sums = Vec::new();
+            for round in 0..200 {
+                let mut v = vec![0usize; outer];
+                run_homed(Each::new(&mut v), [0..4, 4..8, 8..12], |i, x| {
+                    // A nested loop from inside the task: it must not touch the team's post
+                    // or homes (a second post while helpers claim from the first).
+                    assert_eq!(members(), 1);
+                    let mut w = vec![0usize; inner];
+                    run_homed(Each::new(&mut w), [0..10, 10..20, 20..40], |j, y| {
+                        *y = j + i
+                    });
+                    let k = run_homed_fold(
+                        Each::new(&mut w),
+                        std::iter::once(0..40),
+                        || 0,
+                        |a, _, y| *a += *y,
+                        |a, b| a + b,
+                    );
+                    *x = k + round;
+                });
+                sums.push(v);
+            }
+            sums
+        });
+        for (round, v) in sums.iter().enumerate() {
+            for (i, &x) in v.iter().enumerate() {
+                assert_eq!(x, (0..inner).map(|j| j + i).sum::<usize>() + round);
+            }
+        }
+    }
+
+    /// The calling thread's user + system CPU time [s] (Linux), or None elsewhere.
+    fn thread_cpu_seconds() -> Option<f64> {
+        let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+        let rest = &stat[stat.rfind(')')? + 2..];
+        let f: Vec<&str> = rest.split_whitespace().collect();
+        let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+        Some(ticks / 100.0)
+    }
+
+    #[test]
+    fn helpers_use_no_cpu_while_the_leader_works_alone() {
+        if thread_cpu_seconds().is_none() {
+            eprintln!("skipped: no /proc/thread-self/stat to read a thread's CPU time from");
+            return;
+        }
+        // The leader sleeps between loops (as it writes output rows, alone): a helper that spun
+        // through it would burn its CPU for the whole pause; one that parks burns next to none.
+        // The helper reads its own CPU time in each loop; the bound is a quarter of the pauses,
+        // far above what a park costs and far below a spin.
+        let (pauses, pause) = (6, std::time::Duration::from_millis(100));
+        let leader = std::sync::OnceLock::new();
+        // (loop, the helper's CPU time) for each part the helper ran.
+        let seen = Mutex::new(Vec::new());
+        with_team(2, || {
+            leader.set(std::thread::current().id()).unwrap();
+            let mut v = vec![0u64; 16];
+            for round in 0..=pauses {
+                // Parts that take a while (and no CPU), so that the woken helper takes some.
+                run_homed(Each::new(&mut v), [0..8, 8..16], |i, x| {
+                    *x += i as u64;
+                    std::thread::sleep(std::time::Duration::from_millis(2));
+                    if std::thread::current().id() != *leader.get().unwrap() {
+                        seen.lock()
+                            .unwrap()
+                            .push((round, thread_cpu_seconds().unwrap()));
+                    }
+                });
+                std::thread::sleep(pause);
+            }
+        });
+        let seen = seen.into_inner().unwrap();
+        let (first, last) = (seen[0], seen[seen.len() - 1]);
+        assert!(
+            last.0 >= first.0 + 3,
+            "the helper ran parts in loops {} to {} only of 0 to {pauses}",
+            first.0,
+            last.0
+        );
+        let busy = last.1 - first.1;
+        let total = (last.0 - first.0) as f64 * pause.as_secs_f64();
+        assert!(
+            busy < 0.25 * total,
+            "the helper used {busy:.3} s of CPU over {total:.1} s of the leader sleeping"
+        );
     }
 
     #[test]
