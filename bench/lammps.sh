@@ -3,8 +3,10 @@
 # count), alternating the two programs ROUNDS times and printing each ratio and the median.
 # Usage: bench/lammps.sh [CASE=b1|dense] [ROUNDS=3] [STEPS=case default]
 # Needs `lmp` and `mpirun` (apt-get install -y lammps) and builds sandslug in release mode.
-# sandslug runs on 2 threads, LAMMPS on 2 MPI ranks split across the width (the deck's
-# `processors 2 1 1`).
+# The LAMMPS deck and its data file come from `sandslug export lammps` on the benchmark's case
+# (the same generator, seed and physics as `sandslug bench --case CASE`). sandslug runs on 2
+# threads, LAMMPS on 2 MPI ranks split across the width (`processors 2 1 1`). The CPU, the kernel
+# and the pair pass that ran are printed with the figures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 case=${1:-b1}
@@ -13,25 +15,45 @@ steps=${3:-}
 threads=2
 command -v lmp >/dev/null || { echo "lmp not found: apt-get install -y lammps" >&2; exit 1; }
 command -v mpirun >/dev/null || { echo "mpirun not found: apt-get install -y lammps" >&2; exit 1; }
-if [ -z "$steps" ]; then
-  case $case in b1) steps=20000 ;; dense) steps=24000 ;; *) echo "case must be b1 or dense" >&2; exit 2 ;; esac
-fi
+# The benchmark's case as a case file: what `sandslug bench --case CASE` builds in.
+case $case in
+  b1) height=1000; density=0.2; default_steps=20000 ;;
+  dense) height=500; density=0.4; default_steps=24000 ;;
+  *) echo "case must be b1 or dense" >&2; exit 2 ;;
+esac
+steps=${steps:-$default_steps}
 cargo build --release -q -p sandslug
 bin=target/release/sandslug
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-deck=../shared/lammps/in.case.force
-[ -f "$deck" ] || deck=bench/in.case.force
-dt=$($bin bench --case "$case" --steps 1 --write-data "$work/state.data" | sed -n 's/.*dt = \([0-9.e+-]*\) s.*/\1/p')
+cat >"$work/case.toml" <<TOML
+[column]
+velocity = 500.0
+seed = 1
+sides = "walls"
+width = 100
+height = $height
+relative_density = $density
+[side_walls]
+friction = 0.0
+TOML
+$bin export lammps "$work/case.toml" "$work/lmp" >/dev/null
+# The exported deck with the benchmark's step count, 2 ranks across the width, and no output
+# but every 1000 steps.
+sed -i -e 's/^atom_style sphere$/atom_style sphere\nprocessors 2 1 1/' \
+  -e "s/^run .*/run $steps/" -e 's/^thermo [0-9]*$/thermo 1000/' "$work/lmp/in.sandslug"
+grep -q '^processors 2 1 1$' "$work/lmp/in.sandslug" || { echo "unexpected deck layout" >&2; exit 1; }
 mpiflags=()
 [ "$(id -u)" = 0 ] && mpiflags+=(--allow-run-as-root)
+cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)
+avx512=$(grep -qw avx512f /proc/cpuinfo && echo "AVX-512F" || echo "no AVX-512F")
+pass=$($bin bench --case "$case" --steps 1 | sed -n 's/^pair pass *//p')
+echo "CPU: $cpu ($avx512), Linux $(uname -r); sandslug pair pass: ${pass:-?}"
 ratios=()
 for r in $(seq "$rounds"); do
   s=$($bin bench --case "$case" --threads "$threads" --steps "$steps" | awk '/^seconds/ {print $2}')
   start=$(date +%s.%N)
-  mpirun "${mpiflags[@]}" -np "$threads" lmp -log none -screen none -in "$deck" -var data "$work/state.data" \
-    -var gp 1859050.98 -var gw 1314547.56 -var dt "$dt" -var mu 0.7 -var mu_side 0.0 -var sides 1 \
-    -var nsteps "$steps" -var every 1000 >/dev/null
+  (cd "$work/lmp" && mpirun "${mpiflags[@]}" -np "$threads" lmp -log none -screen none -in in.sandslug >/dev/null)
   l=$(echo "$(date +%s.%N) - $start" | bc -l)
   ratio=$(echo "$l / $s" | bc -l)
   ratios+=("$ratio")
