@@ -110,29 +110,87 @@ impl Pipeline {
         }
     }
 
+    /// Run `stage` and add its wall time to `timers` under `which` (nothing when no clock was
+    /// given): the timing stays out of the stages themselves.
     #[inline]
-    fn tick(&self) -> f64 {
-        self.clock.map_or(0.0, |c| c())
+    fn timed<R>(
+        &mut self,
+        which: fn(&mut StageTimers) -> &mut f64,
+        stage: impl FnOnce(&mut Self) -> R,
+    ) -> R {
+        let Some(clock) = self.clock else {
+            return stage(self);
+        };
+        let t0 = clock();
+        let out = stage(self);
+        *which(&mut self.timers) += clock() - t0;
+        out
     }
 
     /// Build the neighbour list and evaluate the forces of the current state. Called by
     /// [`Pipeline::step`] on a world that has never been stepped.
     pub fn prepare(&mut self, w: &mut World) -> Result<(), DemError> {
         self.rebuild(w, None)?;
-        self.forces(w)
+        self.timed(|t| &mut t.pairs, |p| p.pair_forces(w));
+        let planes = self.timed(|t| &mut t.integrate, |p| p.plane_forces_and_kick(w, None));
+        self.timed(
+            |t| &mut t.walls,
+            |p| {
+                let worst = p.record(w, &planes);
+                guards(w, &worst, &planes)
+            },
+        )
     }
 
-    /// Advance the world by one time step Δt (velocity Verlet).
+    /// Advance the world by one time step Δt (velocity Verlet). One disc's velocity v goes
+    /// through it as: v += ½Δt·F/m (the old forces) and x += Δt·v in stage 1; new forces F from
+    /// its pairs (3) and the planes it touches (4), then v += ½Δt·F/m in the same pass as its
+    /// plane forces (4).
     pub fn step(&mut self, w: &mut World) -> Result<(), DemError> {
         if w.neighbors.builds == 0 {
             self.prepare(w)?;
         }
-        let dt = w.dt;
-        let h = 0.5 * dt;
-        let (hm, hi) = (h / w.mass, h / w.inertia);
+        let kick = HalfKick::of(w);
+        // 1. First half kick with the old forces and the drift; the target likewise.
+        let drift = self.timed(|t| &mut t.integrate, |p| p.kick_and_drift(w, kick))?;
+        // 2. The neighbour lists (and the planes' candidate lists) rebuilt if they may be stale.
+        self.timed(|t| &mut t.neighbor, |p| p.refresh_lists(w, &drift))?;
+        // 3. Disc–disc forces.
+        self.timed(|t| &mut t.pairs, |p| p.pair_forces(w));
+        // 4. Plane forces, each chunk of discs then given its second half kick (a disc's plane
+        //    forces are its own, so a chunk is kicked as soon as they are in).
+        let planes = self.timed(
+            |t| &mut t.integrate,
+            |p| p.plane_forces_and_kick(w, Some(kick)),
+        );
+        // 5. What the forces came to recorded (target and side-wall forces, contacts, the
+        //    largest overlap), and the overlap guard.
+        self.timed(
+            |t| &mut t.walls,
+            |p| {
+                let worst = p.record(w, &planes);
+                guards(w, &worst, &planes)
+            },
+        )?;
+        // 6. The target's second half kick, the clock and the counters.
+        w.target.kick(kick.h);
+        w.impulses.target -= kick.h * w.target.force;
+        w.impulses.side -= kick.h * w.side_force;
+        w.time = (w.step + 1) as f64 * w.dt;
+        w.step += 1;
+        self.count(w);
+        Ok(())
+    }
 
-        let t0 = self.tick();
-        // 1. Half kick with the old forces, drift; the target likewise.
+    /// Stage 1: v += ½Δt·F/m, ω += ½Δt·τ/I with the old forces, then x += Δt·v, for every
+    /// disc before the deferred tail (the frozen free flight moves by its common shift); the
+    /// target likewise, and the impulses by the first half of the step.
+    fn kick_and_drift(
+        &mut self,
+        w: &mut World,
+        kick: HalfKick,
+    ) -> Result<integrate::DriftStat, DemError> {
+        let dt = w.dt;
         w.free_shift += w.free_velocity * dt;
         let frontier = integrate::Frontier {
             y_star: w.frozen_above,
@@ -147,8 +205,8 @@ impl Pipeline {
             &mut w.particles,
             active,
             &self.cuts,
-            hm,
-            hi,
+            kick.m,
+            kick.i,
             dt,
             frontier,
         );
@@ -164,47 +222,39 @@ impl Pipeline {
                 y: p.y[i],
             });
         }
-        w.impulses.target -= h * w.target.force;
-        w.impulses.side -= h * w.side_force;
-        w.target.kick(h);
+        w.impulses.target -= kick.h * w.target.force;
+        w.impulses.side -= kick.h * w.side_force;
+        w.target.kick(kick.h);
         w.target.drift(dt);
+        Ok(drift)
+    }
 
-        let t1 = self.tick();
-        // 2. Rebuild the neighbour list once it (or a wall candidate list) may have gone stale.
+    /// Stage 2: rebuild the lists if a contact could be missing from them ([`list_stale`]).
+    fn refresh_lists(
+        &mut self,
+        w: &mut World,
+        drift: &integrate::DriftStat,
+    ) -> Result<(), DemError> {
         let stale = if w.always_rebuild {
             Some(Stale::Always)
         } else {
-            list_stale(w, &drift)
+            list_stale(w, drift)
         };
         if let Some(cause) = stale {
             self.counters.stale[cause as usize] += 1;
             self.rebuild(w, Some(cause))?;
         }
-        let t2 = self.tick();
-
-        // 3. Forces: disc–disc, then the planes together with 4., the half kick with the new
-        // forces, chunk by chunk (a disc's plane forces are its own, so each chunk is kicked
-        // once they are in); the guards on the result.
-        self.pair_pass(w);
-        let t3 = self.tick();
-        let planes = self.planes(w, Some((hm, hi)));
-        let t4 = self.tick();
-        self.guards(w, planes)?;
-        let active = w.active_end();
-        self.timers.integrate += (t1 - t0) + (t4 - t3);
-        self.timers.neighbor += t2 - t1;
-        w.target.kick(h);
-        w.impulses.target -= h * w.target.force;
-        w.impulses.side -= h * w.side_force;
-
-        w.time = (w.step + 1) as f64 * dt;
-        w.step += 1;
-        self.counters.steps += 1;
-        self.counters.disc_steps += active as u64;
-        self.counters.entry_steps += w.neighbors.entries() as u64;
-        self.counters.contact_steps += w.pair_contacts;
-        self.counters.mobile_steps += w.neighbors.mobile as u64;
         Ok(())
+    }
+
+    /// The step's work counters.
+    fn count(&mut self, w: &World) {
+        let c = &mut self.counters;
+        c.steps += 1;
+        c.disc_steps += w.active_end() as u64;
+        c.entry_steps += w.neighbors.entries() as u64;
+        c.contact_steps += w.pair_contacts;
+        c.mobile_steps += w.neighbors.mobile as u64;
     }
 
     /// Rebuild the lists, partially (only a band at the top of the store, see
@@ -263,18 +313,11 @@ impl Pipeline {
         Ok(())
     }
 
-    /// The forces of the current state, without a kick (for [`Pipeline::prepare`]).
-    fn forces(&mut self, w: &mut World) -> Result<(), DemError> {
-        self.pair_pass(w);
-        let planes = self.planes(w, None);
-        self.guards(w, planes)
-    }
-
-    /// The disc–disc forces, the team's cuts balanced first by each chunk's estimated cost.
-    fn pair_pass(&mut self, w: &mut World) {
+    /// Stage 3: the disc–disc forces (Eqs. 1–3) into each disc's F and τ, the team's cuts
+    /// balanced first by each chunk's estimated cost.
+    fn pair_forces(&mut self, w: &mut World) {
         let d = w.disc.diameter;
         let period = w.walls.lateral.period();
-        let t0 = self.tick();
         let active = w.active_end();
         let costs = chunk_costs(self.kernel, &w.neighbors.chunks, &self.pair_stats, active);
         self.cuts.balance(costs, team::members());
@@ -291,14 +334,14 @@ impl Pipeline {
             &mut self.pair_stats,
         );
         self.counters.colour_steps += colours as u64;
-        self.timers.pairs += self.tick() - t0;
     }
 
-    /// The plane forces (target and side walls), chunk by chunk of the step's cuts, each chunk
-    /// then given the second half kick `kick` = (½Δt/m, ½Δt/I) when asked: one parallel loop
-    /// instead of two, with each wall disc's data in the cache of the thread that integrates
-    /// it. The target's and the side walls' forces are summed in list order (`walls.rs`).
-    fn planes(&mut self, w: &mut World, kick: Option<(f64, f64)>) -> WallsForce {
+    /// Stage 4: the plane forces (target and side walls) added to each disc's F and τ, chunk by
+    /// chunk of the step's cuts, each chunk then given its second half kick v += ½Δt·F/m,
+    /// ω += ½Δt·τ/I when `kick` is given: one parallel loop instead of two, with each wall
+    /// disc's data in the cache of the thread that integrates it. The target's and the side
+    /// walls' forces are summed in list order (`walls.rs`).
+    fn plane_forces_and_kick(&mut self, w: &mut World, kick: Option<HalfKick>) -> WallsForce {
         let active = w.active_end();
         let radius = w.disc.radius();
         let (pass, pushes) = w.walls.pass(active, &w.target, radius, w.dt);
@@ -353,14 +396,14 @@ impl Pipeline {
                     untouched,
                 };
                 pass.chunk(c, &mut ch, [pt, pl, pr], found);
-                if let Some((hm, hi)) = kick {
+                if let Some(kick) = kick {
                     // Only the active discs (the planes' cover may reach further).
                     let k = active.saturating_sub(lo).min(vx.len());
                     integrate::kick_chunk(
                         (&mut vx[..k], &mut vy[..k], &mut om[..k]),
                         (&fx[..k], &fy[..k], &tq[..k]),
-                        hm,
-                        hi,
+                        kick.m,
+                        kick.i,
                     );
                 }
             },
@@ -369,14 +412,12 @@ impl Pipeline {
         w.walls.finish(found)
     }
 
-    /// Record what the planes felt and check the overlaps of the last force evaluation.
-    fn guards(&mut self, w: &mut World, wf: WallsForce) -> Result<(), DemError> {
-        let t1 = self.tick();
-        let d = w.disc.diameter;
+    /// Stage 5, first half: what the planes felt and the pairs' contacts recorded in the world;
+    /// returns the pair with the largest overlap.
+    fn record(&self, w: &mut World, wf: &WallsForce) -> PairStat {
         w.target.force = wf.target_fy;
         w.side_force = wf.side_fy;
         w.target_contacts = wf.target_contacts;
-        let limit = w.max_overlap_fraction * d;
         let mut pairs = 0u64;
         let mut worst = PairStat::default();
         for s in &self.pair_stats {
@@ -387,30 +428,56 @@ impl Pipeline {
         }
         w.pair_contacts = pairs;
         w.peak_overlap = w.peak_overlap.max(worst.max_overlap).max(wf.max_overlap.0);
-        self.timers.walls += self.tick() - t1;
-        let p: &Particles = &w.particles;
-        if worst.max_overlap > limit {
-            let (i, j) = (worst.at.0 as usize, worst.at.1 as usize);
-            return Err(DemError::Overlap {
-                step: w.step,
-                id: p.id[i],
-                other: format!("disc {}", p.id[j]),
-                overlap_over_d: worst.max_overlap / d,
-                limit: w.max_overlap_fraction,
-            });
-        }
-        if wf.max_overlap.0 > limit {
-            let i = wf.max_overlap.1;
-            return Err(DemError::Overlap {
-                step: w.step,
-                id: p.id[i],
-                other: "a wall or the target".into(),
-                overlap_over_d: wf.max_overlap.0 / d,
-                limit: w.max_overlap_fraction,
-            });
-        }
-        Ok(())
+        worst
     }
+}
+
+/// Half a time step's kick factors: ½Δt [s], ½Δt/m_p [s/kg], ½Δt/I_p [s/(kg·m²)].
+#[derive(Clone, Copy, Debug)]
+struct HalfKick {
+    h: f64,
+    m: f64,
+    i: f64,
+}
+
+impl HalfKick {
+    fn of(w: &World) -> Self {
+        let h = 0.5 * w.dt;
+        HalfKick {
+            h,
+            m: h / w.mass,
+            i: h / w.inertia,
+        }
+    }
+}
+
+/// Stage 5, second half: the overlap guard on the last force evaluation (the largest pair
+/// overlap `worst`, the largest plane overlap in `wf`).
+fn guards(w: &World, worst: &PairStat, wf: &WallsForce) -> Result<(), DemError> {
+    let d = w.disc.diameter;
+    let limit = w.max_overlap_fraction * d;
+    let p: &Particles = &w.particles;
+    if worst.max_overlap > limit {
+        let (i, j) = (worst.at.0 as usize, worst.at.1 as usize);
+        return Err(DemError::Overlap {
+            step: w.step,
+            id: p.id[i],
+            other: format!("disc {}", p.id[j]),
+            overlap_over_d: worst.max_overlap / d,
+            limit: w.max_overlap_fraction,
+        });
+    }
+    if wf.max_overlap.0 > limit {
+        let i = wf.max_overlap.1;
+        return Err(DemError::Overlap {
+            step: w.step,
+            id: p.id[i],
+            other: "a wall or the target".into(),
+            overlap_over_d: wf.max_overlap.0 / d,
+            limit: w.max_overlap_fraction,
+        });
+    }
+    Ok(())
 }
 
 /// Whether some pair of discs, or a disc and a plane, may have closed the skin since the last
