@@ -1,4 +1,4 @@
-//! Binary collisions against the closed forms of the contact law (spec §3, Eqs. 4–5).
+//! Binary collisions against the closed forms of the contact law (docs/physics.md §3, Eqs. 4–5).
 
 mod common;
 use common::*;

@@ -1,7 +1,7 @@
-//! A single disc striking a free target (problem B's target, spec §4) head-on: the momentum
+//! A single disc striking a free target (problem B's target, docs/physics.md §4) head-on: the momentum
 //! exchange of Eq. 20, Ī_t = M̄/(1+M̄)·(1+e), with M̄ the target-to-disc mass ratio here.
 //!
-//! What the engine's contact law implies. Every disc–plane contact uses m_eff = m_p (spec §3:
+//! What the engine's contact law implies. Every disc–plane contact uses m_eff = m_p (docs/physics.md §3:
 //! "walls and targets are rigid"), so the dashpot coefficient of a disc–target contact is
 //! c = m_p·γ_w, with γ_w the wall value of Eq. 4 for the target's e. A target of finite mass M
 //! makes the relative motion δ a damped oscillator with the true reduced mass
@@ -200,7 +200,7 @@ fn single_disc_on_a_free_target_follows_the_closed_form_of_the_contact_law() {
 
 #[test]
 fn eq20_with_the_nominal_e_overestimates_a_light_target_by_the_reduced_mass_effect() {
-    // The engine's m_eff = m_p for disc–plane contacts (spec §3) makes a light free target a
+    // The engine's m_eff = m_p for disc–plane contacts (docs/physics.md §3) makes a light free target a
     // more dissipative partner than a wall: e' < e, the more so the lighter the target. Eq. 20
     // with the nominal e overestimates the single-disc exchange by the factor (1+e)/(1+e').
     // This pins that design choice: if disc–target contacts ever use the two-body reduced mass,

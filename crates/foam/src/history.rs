@@ -36,7 +36,7 @@ pub struct FoamHistory {
     /// Areal momentum of the whole foam column [N·s/m²] (downward positive).
     pub foam_momentum: Vec<f64>,
     /// Areal momentum of the foam still moving towards the target, i.e. in −x2 in the lab
-    /// frame (the I_R analogue, spec §5) [N·s/m²]: Σ m_i·max(−v2_i, 0) per unit area.
+    /// frame (the I_R analogue, docs/physics.md §5) [N·s/m²]: Σ m_i·max(−v2_i, 0) per unit area.
     pub residual_momentum: Vec<f64>,
     /// Areal kinetic energy of the foam Σ ½ m_i v_i² per unit area [J/m²].
     pub kinetic_energy: Vec<f64>,

@@ -1,5 +1,5 @@
 //! Closed forms of the foam analogue against the check values printed in the spec
-//! (shared/spec/physics.md §3, §6) and against each other.
+//! (docs/physics.md §3, §6) and against each other.
 
 use approx::assert_relative_eq;
 use foam::closed::*;
@@ -8,7 +8,7 @@ use foam::FoamMaterial;
 #[test]
 fn reference_normalised_velocity_eq11() {
     let mat = FoamMaterial::reference(0.2);
-    // Spec §3 table: v̄0 = 0.3040 at v0 = 500 m/s.
+    // docs/physics.md §3 table: v̄0 = 0.3040 at v0 = 500 m/s.
     let vb = mat.normalised_velocity(500.0).unwrap();
     assert!((vb - 0.3040).abs() < 1e-4, "v̄0 = {vb}");
     let v0 = mat.velocity_from_normalised(vb).unwrap();
@@ -17,7 +17,7 @@ fn reference_normalised_velocity_eq11() {
 
 #[test]
 fn steady_pressure_check_value_eq15_16() {
-    // Spec §6 check: ρ̄ = 0.2, v̄0 = 0.304 → p̄_ss = 1.257, p̄_ss ε_D = 0.9775.
+    // docs/physics.md §6 check: ρ̄ = 0.2, v̄0 = 0.304 → p̄_ss = 1.257, p̄_ss ε_D = 0.9775.
     let pbar = normalised_steady_pressure(0.2, 0.304, 0.9).unwrap();
     let eps_d = densification_strain(0.2, 0.9).unwrap();
     assert!((pbar - 1.257).abs() < 5e-4, "p̄_ss = {pbar}");
@@ -81,7 +81,7 @@ fn rigid_limit_and_plateau_correction() {
 fn modulus_eq16() {
     let e = foam_modulus(7.3e6, 1e-3).unwrap();
     assert_relative_eq!(e, 3.0 * 3f64.sqrt() * 7.3e6 / 4e-3, max_relative = 1e-15);
-    // ρ_m v0²/E = 4ρ̄v̄0²/(3√3) (spec §6).
+    // ρ_m v0²/E = 4ρ̄v̄0²/(3√3) (docs/physics.md §6).
     let mat = FoamMaterial::reference(0.3);
     let v0 = 700.0;
     let vb = mat.normalised_velocity(v0).unwrap();

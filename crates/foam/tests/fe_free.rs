@@ -63,7 +63,7 @@ fn plastic_limit(mass_ratio: f64) {
         "M̄ = {mass_ratio}: Ī_t^ss = {i_bar}, Eq. 22 = {eq22}"
     );
     // Eq. 23: the ODE ends at Eq. 23's time (tests/ode.rs); here FE and ODE histories are
-    // compared under the same steady-state-time rule (spec §5: within 1% of the final I_t).
+    // compared under the same steady-state-time rule (docs/physics.md §5: within 1% of the final I_t).
     let ode = run_ode(&mat, V0, h, target, out).unwrap().history;
     let t_fe = common::settle_time(&fe, 0.01) * V0 / h;
     let t_ode = common::settle_time(&ode, 0.01) * V0 / h;

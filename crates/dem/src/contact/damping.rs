@@ -24,7 +24,7 @@ mod tests {
 
     #[test]
     fn reference_gammas_match_spec_table() {
-        // spec §3: m_p = 8.4823e-8 kg, K_n = 7.3e6 N/m, e = 0.8.
+        // docs/physics.md §3: m_p = 8.4823e-8 kg, K_n = 7.3e6 N/m, e = 0.8.
         let m = 2700.0 * std::f64::consts::PI * 0.25 * 2e-4 * 2e-4 * 1e-3;
         let gp = gamma_from_restitution(7.3e6, m / 2.0, 0.8);
         let gw = gamma_from_restitution(7.3e6, m, 0.8);

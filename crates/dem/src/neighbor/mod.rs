@@ -45,9 +45,10 @@ pub const SORT_EVERY: u64 = 16;
 /// Default [`NeighborList::mobile_depth`] in D. Tuned on case B1 and paper-a's first 6,000
 /// steps (0 / 3 / 6 / 10 D: B1 1354 / 1291 / 1130 / 1111 rebuilds, 107.0k / 107.0k / 107.1k /
 /// 108.7k list entries; paper-a 676 / – / 474 / – rebuilds, 219k / – / 220k / – entries).
-/// Measured from the top of the disturbed sand *near* each disc (within `mobile_depth` across)
-/// since the sixth session: paper-a's first 20,000 steps 1644 → 1522 rebuilds (those from the
-/// quiet box 1169 → 24) at 320.0k → 321.0k entries; B1 1118 → 1111.
+/// Measured from the top of the disturbed sand *near* each disc (within `mobile_depth` across),
+/// not the column's single highest disc: paper-a's first 20,000 steps take 1522 rebuilds
+/// instead of 1644 (those from the quiet box 24 instead of 1169) at 321.0k instead of 320.0k
+/// entries; B1 1111 instead of 1118.
 pub const MOBILE_DEPTH: f64 = 6.0;
 
 /// How the discs move at a rebuild, for telling mobile discs from quiet ones.

@@ -2,12 +2,9 @@
 //! the discs, the shares of a pair-pass group, the list chunks of a rebuild.
 //!
 //! [`super::run_homed`] gives each index to exactly one member of the team, which takes that
-//! index's part of every array itself. An earlier version had the leader split the arrays into
-//! a vector of parts on every loop and the members move theirs out of it, so each member read
-//! and wrote cache lines the leader had just written, and every loop allocated. A kick over
-//! 17,376 discs in 68 chunks, two equal home runs on 2 threads, took 9.5–10.6 µs per loop that
-//! way and 8.1–8.9 µs with the members taking their chunks by index (one session, alternating;
-//! `cargo run --release -p sandslug-dem --example team_cost` measures the present one).
+//! index's part of every array itself: no loop allocates, and no member reads cache lines the
+//! leader has just written to hand it its parts (CHANGELOG.md, 2026-12-16, has the figures of
+//! the two ways).
 
 use std::marker::PhantomData;
 

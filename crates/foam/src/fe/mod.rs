@@ -1,5 +1,5 @@
 //! One-dimensional Lagrangian finite-element model of the foam analogue (paper Appendix A,
-//! spec §6), for a fixed or free rigid target.
+//! docs/physics.md §6), for a fixed or free rigid target.
 //!
 //! # Model
 //! * **Kinematics.** A column of N two-node linear elements of equal reference length

@@ -4,7 +4,7 @@
 use foam::FoamHistory;
 
 /// Earliest row time after which the target impulse stays within `frac` of its final value
-/// (the spec's §5 definition of t_ss with frac = 1%).
+/// (the definition of docs/physics.md §5 of t_ss with frac = 1%).
 pub fn settle_time(h: &FoamHistory, frac: f64) -> f64 {
     let fin = h.final_target_impulse();
     for k in (0..h.len()).rev() {
