@@ -239,16 +239,21 @@ fn a_time_step_ten_times_too_large_is_caught() {
         err.contains("exceeds the stability limit") && err.contains("lower run.dt_fraction"),
         "{err}"
     );
-    // Just under the static limit the run-time guards stop it (overlap, energy or NaN) with a
-    // message that names the step and what to change.
-    let o = run(
-        &case,
-        &tmp.path().join("p"),
-        &["--set", "run.dt_fraction=0.3"],
-    );
+    // Contacts a hundred times too soft for a 500 m/s impact: the run-time overlap guard stops
+    // the run at the first impact, exit code 1, with a message naming the step, the disc and
+    // what to change, and the state kept in checkpoint.bin.
+    let out = tmp.path().join("p");
+    let o = run(&case, &out, &["--set", "particles.stiffness=7.3e4"]);
     let err = String::from_utf8_lossy(&o.stderr);
-    if !o.status.success() {
-        assert_eq!(o.status.code(), Some(1));
-        assert!(err.contains("step") && err.contains("dt_fraction"), "{err}");
-    }
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("step 1: disc")
+            && err.contains("lower run.dt_fraction or raise particles.stiffness"),
+        "{err}"
+    );
+    assert!(
+        out.join("checkpoint.bin").exists(),
+        "no checkpoint after the guard"
+    );
+    assert!(!out.join("summary.json").exists());
 }
