@@ -26,11 +26,10 @@ pub struct Profile {
 }
 
 /// Strips of 0.5 D from x2 = 0 (the target's initial plane) to the highest disc.
-pub fn strip_profile(w: &World, v0: f64, t_bar: f64) -> Profile {
-    let p = &w.particles;
-    let d = w.disc.diameter;
+pub fn strip_profile(w: &mut World, v0: f64, t_bar: f64) -> Profile {
+    let (d, base) = (w.params().disc.diameter, w.target.y.min(0.0));
+    let p = w.particles();
     let h = STRIP_D * d;
-    let base = w.target.y.min(0.0);
     let top = p.y[..p.n_local].iter().fold(base, |a, &b| a.max(b));
     let n = (((top - base) / h).floor() as usize + 1).min(10_000_000);
     let mut sum = vec![0.0; n];

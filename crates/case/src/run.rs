@@ -92,23 +92,25 @@ pub struct ParticleSnapshot {
 
 impl ParticleSnapshot {
     /// Copy the owned discs of `w` in id order.
-    pub fn of_world(w: &World, v0: f64) -> Self {
-        let p = &w.particles;
+    pub fn of_world(w: &mut World, v0: f64) -> Self {
+        let (t, step, target_y) = (w.time, w.step, w.target.y);
+        let t_bar = t * v0 / w.params().disc.diameter;
+        let p = w.particles();
         let n = p.n_local;
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by_key(|&i| p.id[i]);
         let pick = |a: &[f64]| order.iter().map(|&i| a[i]).collect::<Vec<f64>>();
         ParticleSnapshot {
-            t: w.time,
-            t_bar: w.time * v0 / w.disc.diameter,
-            step: w.step,
+            t,
+            t_bar,
+            step,
             id: order.iter().map(|&i| p.id[i] as u64).collect(),
             x: pick(&p.x),
             y: pick(&p.y),
             vx: pick(&p.vx),
             vy: pick(&p.vy),
             omega: pick(&p.omega),
-            target_y: w.target.y,
+            target_y,
         }
     }
 
@@ -188,14 +190,14 @@ impl Run {
         let mut world = build_world(&case, positions)?;
         // The free stream at the top of the column is drifted lazily; every observation below
         // syncs it first (exact: see dem's tail.rs).
-        world.defer_tail = true;
+        world.options.defer_tail = true;
         pipe.prepare(&mut world)?;
-        let dt = world.dt;
+        let dt = world.params().dt;
         let steps_per_output = ((case.output_interval / dt).round() as u64).max(1);
         let total_steps = (case.end_time / dt).round().max(1.0) as u64;
         let area = case.width * case.thickness;
         let i0 = match case.height {
-            Height::Finite(_) => Some(world.mass * world.len() as f64 * case.v0 / area),
+            Height::Finite(_) => Some(world.params().mass * world.len() as f64 * case.v0 / area),
             Height::SemiInfinite => None,
         };
         let steady = SteadyDetector::new(&case, i0);
@@ -274,7 +276,7 @@ impl Run {
             if s.is_multiple_of(self.steps_per_output) || s == self.total_steps {
                 self.world.sync_tail();
                 let interval = (s - self.rows.last().map_or(0, |_| self.last_row_step())) as f64
-                    * self.world.dt;
+                    * self.world.params().dt;
                 self.record_row(interval);
                 self.energy_guard()?;
                 let last = self.rows[self.rows.len() - 1];
@@ -335,7 +337,7 @@ impl Run {
 
     fn last_row_step(&self) -> u64 {
         let last = self.rows.last().map_or(0.0, |r| r.t);
-        (last / self.world.dt).round() as u64
+        (last / self.world.params().dt).round() as u64
     }
 
     fn record_row(&mut self, interval: f64) {
@@ -367,25 +369,25 @@ impl Run {
             target_position: w.target.y,
             i_r: -w.momentum_towards_target() / self.area,
             sand_momentum: -w.momentum().y / self.area,
-            target_contacts: w.target_contacts,
+            target_contacts: w.out.target_contacts,
         });
     }
 
     fn take_due_profiles(&mut self) {
-        let half = 0.5 * self.world.dt;
+        let half = 0.5 * self.world.params().dt;
         while self.next_profile < self.case.profile_times.len()
             && self.world.time + half >= self.case.profile_times[self.next_profile]
         {
             self.world.sync_tail();
             let t_bar = self.world.time / self.case.t_bar_unit();
             self.profiles
-                .push(strip_profile(&self.world, self.case.v0, t_bar));
+                .push(strip_profile(&mut self.world, self.case.v0, t_bar));
             self.next_profile += 1;
         }
     }
 
     fn take_due_snapshots(&mut self) {
-        let half = 0.5 * self.world.dt;
+        let half = 0.5 * self.world.params().dt;
         while self.next_snapshot < self.case.snapshot_times.len()
             && self.world.time + half >= self.case.snapshot_times[self.next_snapshot]
         {
@@ -397,7 +399,7 @@ impl Run {
                 .is_none_or(|s| s.step != self.world.step)
             {
                 self.snapshots
-                    .push(ParticleSnapshot::of_world(&self.world, self.case.v0));
+                    .push(ParticleSnapshot::of_world(&mut self.world, self.case.v0));
             }
             self.next_snapshot += 1;
         }
@@ -410,12 +412,12 @@ impl Run {
             model: ModelKind::Dem,
             n_particles: w.len(),
             steps: w.step,
-            dt: w.dt,
+            dt: w.params().dt,
             wall_seconds,
             neighbor_rebuilds: Some(w.neighbors.builds),
-            peak_overlap_over_d: Some(w.peak_overlap / w.disc.diameter),
+            peak_overlap_over_d: Some(w.out.peak_overlap / w.params().disc.diameter),
             i0: self.i0,
-            interval_t_bar: self.steps_per_output as f64 * w.dt / self.case.t_bar_unit(),
+            interval_t_bar: self.steps_per_output as f64 * w.params().dt / self.case.t_bar_unit(),
         };
         summarise(&self.case, &self.rows, &self.profiles, &info)
     }

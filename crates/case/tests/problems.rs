@@ -259,7 +259,7 @@ fn open_sides_let_the_sand_spread_and_transfer_less_than_walls() {
             &r,
             &s,
         );
-        let p = &r.world.particles;
+        let p = r.world.synced_particles().expect("positions current");
         let xs = &p.x[..p.n_local];
         let (lo, hi) = xs
             .iter()

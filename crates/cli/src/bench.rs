@@ -179,7 +179,7 @@ pub fn bench(
         nb.frozen,
         nb.entries(),
         nb.entries() as f64 / (n - nb.frozen).max(1) as f64,
-        run.world.pair_contacts
+        run.world.out.pair_contacts
     );
     let k = run.counters();
     let causes: Vec<String> = dem::Stale::NAMES

@@ -33,13 +33,13 @@ fn main() {
         let mut p = Pipeline::new();
         p.prepare(&mut w).unwrap();
         let en = |w: &World| {
-            let q = &w.particles;
+            let q = w.synced_particles().expect("positions current");
             let f2: f64 = (0..q.n_local)
                 .map(|i| q.fx[i] * q.fx[i] + q.fy[i] * q.fy[i])
                 .sum();
             (
                 w.kinetic_energy() + w.rotational_energy() + w.elastic_energy(),
-                w.dt * w.dt / 8.0 * f2 / w.mass,
+                w.params().dt * w.params().dt / 8.0 * f2 / w.params().mass,
             )
         };
         let (e0, c0) = en(&w);
@@ -53,7 +53,7 @@ fn main() {
                     println!(
                         "{k} {:.3e} nc {}",
                         (e - c) / (e0 - c0) - 1.0,
-                        w.pair_contacts
+                        w.out.pair_contacts
                     );
                 }
                 worst.0 = worst.0.max(((e - c) / (e0 - c0) - 1.0).abs());

@@ -70,15 +70,16 @@ fn main() {
             let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {
+                let (particles, neighbors, params) = w.split_mut();
                 pairs::pair_forces(
                     kernel,
-                    &mut w.particles,
+                    particles,
                     n,
-                    &mut w.neighbors.chunks,
-                    &w.pair,
+                    &mut neighbors.chunks,
+                    &params.pair,
                     D,
                     period,
-                    w.dt,
+                    params.dt,
                     &cuts,
                     &mut stats,
                 );
@@ -106,8 +107,8 @@ fn main() {
             let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {
-                integrate::kick_drift(kernel, &mut w.particles, n, &cuts, 1e-12, 1e-12, 1e-12, fr);
-                integrate::kick(&mut w.particles, n, &cuts, 1e-12, 1e-12);
+                integrate::kick_drift(kernel, &mut w.particles_mut(), n, &cuts, 1e-12, 1e-12, 1e-12, fr);
+                integrate::kick(&mut w.particles_mut(), n, &cuts, 1e-12, 1e-12);
             }
             times.push(t.elapsed().as_secs_f64() / (reps * n) as f64 * 1e9);
         }

@@ -43,7 +43,7 @@ fn main() {
             for _ in 0..(3.0 / frac) as usize {
                 p.step(&mut w).unwrap();
             }
-            let q = &w.particles;
+            let q = &w.particles_mut();
             let em = (q.vx[q.index_of(1).unwrap()] - q.vx[q.index_of(0).unwrap()]) / 10.0;
             println!(
                 "e {e} dt/tc {frac}: measured {em:.5} ({:+.3}%)",

@@ -32,23 +32,23 @@ pub fn encode_state(w: &World, out: &mut Writer) {
     let p = &w.particles;
     out.u64(w.step);
     out.f64(w.time);
-    out.f64(w.dt);
-    out.f64(w.side_force);
+    out.f64(w.params.dt);
+    out.f64(w.out.side_force);
     out.f64(w.impulses.target);
     out.f64(w.impulses.side);
     out.f64(w.target.y);
     out.f64(w.target.v);
     out.f64(w.target.force);
     out.f64(w.target.y_ref);
-    out.u32(w.target_contacts);
-    out.u64(w.pair_contacts);
-    out.f64(w.peak_overlap);
-    out.f64(w.free_velocity.x);
-    out.f64(w.free_velocity.y);
-    out.f64(w.free_shift.x);
-    out.f64(w.free_shift.y);
-    out.f64(w.frozen_above);
-    out.u8(w.free_flight as u8);
+    out.u32(w.out.target_contacts);
+    out.u64(w.out.pair_contacts);
+    out.f64(w.out.peak_overlap);
+    out.f64(w.params.free_velocity.x);
+    out.f64(w.params.free_velocity.y);
+    out.f64(w.book.free_shift.x);
+    out.f64(w.book.free_shift.y);
+    out.f64(w.book.frozen_above);
+    out.u8(w.options.free_flight as u8);
     out.u64(p.n_local as u64);
     out.u32s(&p.id);
     for v in [
@@ -89,10 +89,10 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     let step = r.u64("step")?;
     let time = r.f64("time")?;
     let dt = r.f64("dt")?;
-    if dt.to_bits() != w.dt.to_bits() {
+    if dt.to_bits() != w.params.dt.to_bits() {
         return Err(bad(format!(
             "checkpoint Δt {dt:e} s differs from the case's {:e} s",
-            w.dt
+            w.params.dt
         )));
     }
     let side_force = r.f64("side force")?;
@@ -263,20 +263,20 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     // Everything checked: commit.
     w.step = step;
     w.time = time;
-    w.side_force = side_force;
+    w.out.side_force = side_force;
     w.impulses.target = imp_t;
     w.impulses.side = imp_s;
     w.target.y = ty;
     w.target.v = tv;
     w.target.force = tf;
     w.target.y_ref = tyr;
-    w.target_contacts = target_contacts;
-    w.pair_contacts = pair_contacts;
-    w.peak_overlap = peak_overlap;
-    w.free_velocity = fv;
-    w.free_shift = fs;
-    w.frozen_above = frozen_above;
-    w.free_flight = free_flight;
+    w.out.target_contacts = target_contacts;
+    w.out.pair_contacts = pair_contacts;
+    w.out.peak_overlap = peak_overlap;
+    w.params.free_velocity = fv;
+    w.book.free_shift = fs;
+    w.book.frozen_above = frozen_above;
+    w.options.free_flight = free_flight;
     let p = &mut w.particles;
     p.id = id;
     let mut it = arrays.into_iter();
@@ -310,8 +310,8 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     nb.chunks = chunks;
     w.walls.set_candidates(cands);
     // The tail is a function of the stored state (tail.rs), so it is found again.
-    w.tail = w.particles.n_local;
-    w.tail_lag = 0;
+    w.book.tail = w.particles.n_local;
+    w.book.tail_lag = 0;
     w.settle_tail(w.particles.n_local, false);
     Ok(())
 }

@@ -30,4 +30,4 @@ pub use particles::{Disc, Particles};
 pub use simd::Kernel;
 pub use step::{Counters, Pipeline, StageTimers, Stale};
 pub use team::{members as team_members, on_pool, Cuts};
-pub use world::{Impulses, Surface, World, WorldSpec};
+pub use world::{Impulses, Options, Params, StepOutputs, Surface, World, WorldSpec};

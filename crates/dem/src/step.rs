@@ -175,8 +175,8 @@ impl Pipeline {
         // 6. The target's second half kick, the clock and the counters.
         w.target.kick(kick.h);
         w.impulses.target -= kick.h * w.target.force;
-        w.impulses.side -= kick.h * w.side_force;
-        w.time = (w.step + 1) as f64 * w.dt;
+        w.impulses.side -= kick.h * w.out.side_force;
+        w.time = (w.step + 1) as f64 * w.params.dt;
         w.step += 1;
         self.count(w);
         Ok(())
@@ -190,13 +190,13 @@ impl Pipeline {
         w: &mut World,
         kick: HalfKick,
     ) -> Result<integrate::DriftStat, DemError> {
-        let dt = w.dt;
-        w.free_shift += w.free_velocity * dt;
+        let dt = w.params.dt;
+        w.book.free_shift += w.params.free_velocity * dt;
         let frontier = integrate::Frontier {
-            y_star: w.frozen_above,
-            shift: (w.free_shift.x, w.free_shift.y),
-            reach: w.disc.diameter * (1.0 + 1e-9),
-            tol2: (1e-11 * w.disc.diameter).powi(2),
+            y_star: w.book.frozen_above,
+            shift: (w.book.free_shift.x, w.book.free_shift.y),
+            reach: w.params.disc.diameter * (1.0 + 1e-9),
+            tol2: (1e-11 * w.params.disc.diameter).powi(2),
         };
         // Discs from `active` on are the tail, when its drift is deferred (tail.rs).
         let active = w.active_end();
@@ -211,7 +211,7 @@ impl Pipeline {
             frontier,
         );
         if active < w.particles.n_local {
-            w.tail_lag += 1;
+            w.book.tail_lag += 1;
         }
         if let Some(i) = drift.non_finite {
             let p = &w.particles;
@@ -223,7 +223,7 @@ impl Pipeline {
             });
         }
         w.impulses.target -= kick.h * w.target.force;
-        w.impulses.side -= kick.h * w.side_force;
+        w.impulses.side -= kick.h * w.out.side_force;
         w.target.kick(kick.h);
         w.target.drift(dt);
         Ok(drift)
@@ -235,7 +235,7 @@ impl Pipeline {
         w: &mut World,
         drift: &integrate::DriftStat,
     ) -> Result<(), DemError> {
-        let stale = if w.always_rebuild {
+        let stale = if w.options.always_rebuild {
             Some(Stale::Always)
         } else {
             list_stale(w, drift)
@@ -253,7 +253,7 @@ impl Pipeline {
         c.steps += 1;
         c.disc_steps += w.active_end() as u64;
         c.entry_steps += w.neighbors.entries() as u64;
-        c.contact_steps += w.pair_contacts;
+        c.contact_steps += w.out.pair_contacts;
         c.mobile_steps += w.neighbors.mobile as u64;
     }
 
@@ -265,16 +265,16 @@ impl Pipeline {
         w.sync_tail();
         let skin_m = w.neighbors.mobile_skin(period);
         let (top, reference) = disturbed(w);
-        w.frozen_above = if w.free_flight {
-            top + w.disc.diameter + 2.0 * skin_m
+        w.book.frozen_above = if w.options.free_flight {
+            top + w.params.disc.diameter + 2.0 * skin_m
         } else {
             f64::INFINITY
         };
-        w.free_shift = crate::math::Vec2::ZERO;
+        w.book.free_shift = crate::math::Vec2::ZERO;
         // The tail (tail.rs) is left out of every rebuild, re-sorts included, but for the discs
         // the frontier has reached.
         let sorts = w.neighbors.sorts_next();
-        let limit = w.rebuild_limit(w.frozen_above);
+        let limit = w.rebuild_limit(w.book.frozen_above);
         // Only after the tail is synced and the limit known: the discs leaving the tail are
         // reset too, so the span checks them against the kept rows.
         let span = match cause {
@@ -287,13 +287,13 @@ impl Pipeline {
         // nothing), so that both sum the same contacts in the same order.
         let motion = crate::neighbor::Motion {
             reference,
-            free: w.free_velocity,
-            floor: w.target.y + w.disc.radius(),
+            free: w.params.free_velocity,
+            floor: w.target.y + w.params.disc.radius(),
         };
         w.neighbors.rebuild(
             &mut w.particles,
             period,
-            w.frozen_above,
+            w.book.frozen_above,
             limit,
             motion,
             span,
@@ -303,9 +303,9 @@ impl Pipeline {
         check_escape(w)?;
         w.walls.rebuild(
             &w.particles,
-            w.tail,
+            w.book.tail,
             &w.target,
-            w.disc.radius(),
+            w.params.disc.radius(),
             (w.neighbors.skin, skin_m),
         );
         w.target.y_ref = w.target.y;
@@ -316,7 +316,7 @@ impl Pipeline {
     /// Stage 3: the disc–disc forces (Eqs. 1–3) into each disc's F and τ, the team's cuts
     /// balanced first by each chunk's estimated cost.
     fn pair_forces(&mut self, w: &mut World) {
-        let d = w.disc.diameter;
+        let d = w.params.disc.diameter;
         let period = w.walls.lateral.period();
         let active = w.active_end();
         let costs = chunk_costs(self.kernel, &w.neighbors.chunks, &self.pair_stats, active);
@@ -326,10 +326,10 @@ impl Pipeline {
             &mut w.particles,
             active,
             &mut w.neighbors.chunks,
-            &w.pair,
+            &w.params.pair,
             d,
             period,
-            w.dt,
+            w.params.dt,
             &self.cuts,
             &mut self.pair_stats,
         );
@@ -343,8 +343,8 @@ impl Pipeline {
     /// walls' forces are summed in list order (`walls.rs`).
     fn plane_forces_and_kick(&mut self, w: &mut World, kick: Option<HalfKick>) -> WallsForce {
         let active = w.active_end();
-        let radius = w.disc.radius();
-        let (pass, pushes) = w.walls.pass(active, &w.target, radius, w.dt);
+        let radius = w.params.disc.radius();
+        let (pass, pushes) = w.walls.pass(active, &w.target, radius, w.params.dt);
         let p = &mut w.particles;
         let cover = pass.cover.min(p.n_local);
         let Particles {
@@ -416,8 +416,8 @@ impl Pipeline {
     /// returns the pair with the largest overlap.
     fn record(&self, w: &mut World, wf: &WallsForce) -> PairStat {
         w.target.force = wf.target_fy;
-        w.side_force = wf.side_fy;
-        w.target_contacts = wf.target_contacts;
+        w.out.side_force = wf.side_fy;
+        w.out.target_contacts = wf.target_contacts;
         let mut pairs = 0u64;
         let mut worst = PairStat::default();
         for s in &self.pair_stats {
@@ -426,8 +426,12 @@ impl Pipeline {
                 worst = *s;
             }
         }
-        w.pair_contacts = pairs;
-        w.peak_overlap = w.peak_overlap.max(worst.max_overlap).max(wf.max_overlap.0);
+        w.out.pair_contacts = pairs;
+        w.out.peak_overlap = w
+            .out
+            .peak_overlap
+            .max(worst.max_overlap)
+            .max(wf.max_overlap.0);
         worst
     }
 }
@@ -442,11 +446,11 @@ struct HalfKick {
 
 impl HalfKick {
     fn of(w: &World) -> Self {
-        let h = 0.5 * w.dt;
+        let h = 0.5 * w.params.dt;
         HalfKick {
             h,
-            m: h / w.mass,
-            i: h / w.inertia,
+            m: h / w.params.mass,
+            i: h / w.params.inertia,
         }
     }
 }
@@ -454,8 +458,8 @@ impl HalfKick {
 /// Stage 5, second half: the overlap guard on the last force evaluation (the largest pair
 /// overlap `worst`, the largest plane overlap in `wf`).
 fn guards(w: &World, worst: &PairStat, wf: &WallsForce) -> Result<(), DemError> {
-    let d = w.disc.diameter;
-    let limit = w.max_overlap_fraction * d;
+    let d = w.params.disc.diameter;
+    let limit = w.params.max_overlap_fraction * d;
     let p: &Particles = &w.particles;
     if worst.max_overlap > limit {
         let (i, j) = (worst.at.0 as usize, worst.at.1 as usize);
@@ -464,7 +468,7 @@ fn guards(w: &World, worst: &PairStat, wf: &WallsForce) -> Result<(), DemError> 
             id: p.id[i],
             other: format!("disc {}", p.id[j]),
             overlap_over_d: worst.max_overlap / d,
-            limit: w.max_overlap_fraction,
+            limit: w.params.max_overlap_fraction,
         });
     }
     if wf.max_overlap.0 > limit {
@@ -474,7 +478,7 @@ fn guards(w: &World, worst: &PairStat, wf: &WallsForce) -> Result<(), DemError> 
             id: p.id[i],
             other: "a wall or the target".into(),
             overlap_over_d: wf.max_overlap.0 / d,
-            limit: w.max_overlap_fraction,
+            limit: w.params.max_overlap_fraction,
         });
     }
     Ok(())
@@ -518,7 +522,7 @@ fn list_stale(w: &World, d: &integrate::DriftStat) -> Option<Stale> {
         if d.any() && b[0].abs().max(b[1].abs()) > 0.5 * skin_m {
             return Some(Stale::Wrap);
         }
-        if w.neighbors.frozen > 0 && w.free_shift.x.abs() > 0.5 * skin_m {
+        if w.neighbors.frozen > 0 && w.book.free_shift.x.abs() > 0.5 * skin_m {
             return Some(Stale::Wrap);
         }
     }
@@ -527,8 +531,11 @@ fn list_stale(w: &World, d: &integrate::DriftStat) -> Option<Stale> {
         return Some(Stale::Plane);
     }
     if w.neighbors.frozen > 0 {
-        let u = w.free_shift;
-        let clearance = w.frozen_above - w.target.y_ref - w.disc.radius() - 1e-9 * w.disc.diameter;
+        let u = w.book.free_shift;
+        let clearance = w.book.frozen_above
+            - w.target.y_ref
+            - w.params.disc.radius()
+            - 1e-9 * w.params.disc.diameter;
         if dyt - u.y >= clearance || (walls && u.x.abs() >= skin) {
             return Some(Stale::Frozen);
         }
@@ -546,11 +553,11 @@ fn list_stale(w: &World, d: &integrate::DriftStat) -> Option<Stale> {
 ///   the target's while nothing is disturbed.
 fn disturbed(w: &World) -> (f64, crate::math::Vec2) {
     let p = &w.particles;
-    let mut top = w.target.y + w.disc.radius();
+    let mut top = w.target.y + w.params.disc.radius();
     let (mut sx, mut sy, mut k) = (0.0, 0.0, 0usize);
     // The tail is untouched: only discs before it can be disturbed. A plain sum in index order:
     // deterministic.
-    for i in 0..w.tail.min(p.n_local) {
+    for i in 0..w.book.tail.min(p.n_local) {
         if !p.untouched[i] {
             top = top.max(p.y[i]);
             sx += p.vx[i];
@@ -577,14 +584,15 @@ fn disturbed(w: &World) -> (f64, crate::math::Vec2) {
 fn check_escape(w: &World) -> Result<(), DemError> {
     use crate::boundary::Lateral;
     let p = &w.particles;
-    let margin = (w.max_overlap_fraction * w.disc.diameter - w.disc.radius()).max(0.0);
+    let margin =
+        (w.params.max_overlap_fraction * w.params.disc.diameter - w.params.disc.radius()).max(0.0);
     let yt = w.target.y - margin;
     let width = match w.walls.lateral {
         Lateral::Walls { width } => Some(width),
         _ => None,
     };
     // The tail is frozen, above the frontier and clear of the side walls.
-    for i in 0..w.tail.min(p.n_local) {
+    for i in 0..w.book.tail.min(p.n_local) {
         let through = if p.y[i] < yt {
             "the target"
         } else if width.is_some_and(|wd| p.x[i] < -margin || p.x[i] > wd + margin) {

@@ -22,15 +22,15 @@ use crate::world::World;
 impl World {
     /// Index where the tail begins (`n_local` when there is none).
     pub fn tail_start(&self) -> usize {
-        self.tail
+        self.book.tail
     }
 
     /// Discs `0..active_end()` are integrated and get pair forces at each step: all of them, or
     /// all but the tail when [`World::defer_tail`] is on.
     pub fn active_end(&self) -> usize {
         let n = self.particles.n_local;
-        if self.defer_tail {
-            self.tail.min(n)
+        if self.options.defer_tail {
+            self.book.tail.min(n)
         } else {
             n
         }
@@ -38,20 +38,20 @@ impl World {
 
     /// Steps the tail has not been drifted for (see [`World::sync_tail`]).
     pub fn tail_lag(&self) -> u64 {
-        self.tail_lag
+        self.book.tail_lag
     }
 
     /// Bring the tail's positions up to date: replay the drift of every step it missed
     /// (x ← x + Δt·v, once per step, exactly as the plain path). Call before reading positions;
     /// the pipeline calls it at every rebuild. Idempotent and exact at any time.
     pub fn sync_tail(&mut self) {
-        let lag = self.tail_lag;
+        let lag = self.book.tail_lag;
         if lag == 0 {
             return;
         }
-        self.tail_lag = 0;
-        let dt = self.dt;
-        let (lo, n) = (self.tail, self.particles.n_local);
+        self.book.tail_lag = 0;
+        let dt = self.params.dt;
+        let (lo, n) = (self.book.tail, self.particles.n_local);
         let p = &mut self.particles;
         // Tail discs have vx = +0 exactly (eligibility and the +0 kick), so x + Δt·vx = x: only
         // x2 moves. By the team (outside a step too), the tail's chunks cut evenly: each disc's
@@ -86,7 +86,7 @@ impl World {
         }
         match self.walls.lateral {
             Lateral::Walls { width } => {
-                let r = self.disc.radius();
+                let r = self.params.disc.radius();
                 p.x[i] >= r && p.x[i] <= width - r
             }
             _ => true,
@@ -101,7 +101,7 @@ impl World {
     /// with `limit = n_local`, so a restored checkpoint finds the same tail.
     pub fn settle_tail(&mut self, limit: usize, sorted: bool) {
         let n = self.particles.n_local;
-        debug_assert_eq!(self.tail_lag, 0);
+        debug_assert_eq!(self.book.tail_lag, 0);
         let mut t = limit.min(n);
         while t > 0 && self.tail_eligible(t - 1) {
             t -= 1;
@@ -114,7 +114,7 @@ impl World {
                 p.omega[i] += 0.0;
             }
         }
-        self.tail = t;
+        self.book.tail = t;
     }
 
     /// Index up to which a rebuild must look, given the new frontier height `frozen_above` [m]:
@@ -124,7 +124,7 @@ impl World {
     pub(crate) fn rebuild_limit(&self, frozen_above: f64) -> usize {
         let p = &self.particles;
         let n = p.n_local;
-        let lo = self.tail.min(n);
+        let lo = self.book.tail.min(n);
         match p.y[lo..n].iter().rposition(|&y| y <= frozen_above) {
             Some(k) => lo + k + 1,
             None => lo,

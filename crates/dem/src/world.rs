@@ -61,64 +61,103 @@ pub struct Impulses {
     pub side: f64,
 }
 
-/// The whole simulation state.
+/// The physical parameters of a world, fixed when it is built ([`World::params`]).
 #[derive(Clone, Debug)]
-pub struct World {
+pub struct Params {
     /// Disc properties.
     pub disc: Disc,
     /// Disc mass m_p [kg].
     pub mass: f64,
     /// Disc moment of inertia I_p [kg·m²].
     pub inertia: f64,
-    /// Discs.
-    pub particles: Particles,
     /// Disc–disc contact model (m_eff = m_p/2).
     pub pair: ContactModel,
-    /// Target and side walls (m_eff = m_p).
-    pub walls: Walls,
-    /// The target plane.
-    pub target: Target,
-    /// Neighbour list with the pair contact history.
-    pub neighbors: NeighborList,
-    /// x2 force of the sand on the side walls in the current step [N].
-    pub side_force: f64,
-    /// Accumulated impulses.
-    pub impulses: Impulses,
-    /// Time step [s].
+    /// Time step Δt [s].
     pub dt: f64,
-    /// Time since first impact [s].
-    pub time: f64,
-    /// Steps taken.
-    pub step: u64,
-    /// Overlap limit over D.
+    /// Overlap limit over D: a larger overlap stops the step.
     pub max_overlap_fraction: f64,
-    /// Discs touching the target in the current step.
-    pub target_contacts: u32,
     /// Velocity of the column's undisturbed sand (the first disc's initial velocity) [m/s].
     pub free_velocity: Vec2,
-    /// Displacement of the free flight since the last rebuild [m].
-    pub free_shift: Vec2,
-    /// Untouched discs above this height were frozen at the last rebuild [m] (+∞: none).
-    pub frozen_above: f64,
+}
+
+/// How a world is stepped. None of them changes a result (see each); they trade cost.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
     /// Use the free-flight shortcut (freeze undisturbed discs; default on). Off gives the plain
     /// path, for comparison.
     pub free_flight: bool,
     /// Rebuild the neighbour list at every step (diagnostics: makes two runs that differ only in
     /// what the lists leave out comparable bit for bit). Default off.
     pub always_rebuild: bool,
+    /// Defer the drift of the frozen tail of the store (see `tail.rs`): exact, and much cheaper
+    /// for long free-flight columns. Default off. [`World::particles`] syncs the tail before it
+    /// hands out the discs.
+    pub defer_tail: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            free_flight: true,
+            always_rebuild: false,
+            defer_tail: false,
+        }
+    }
+}
+
+/// What the forces of the last step came to, and the largest overlap so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepOutputs {
+    /// x2 force of the sand on the side walls in the current step [N].
+    pub side_force: f64,
+    /// Discs touching the target in the current step.
+    pub target_contacts: u32,
     /// Touching disc pairs in the current step.
     pub pair_contacts: u64,
     /// Largest overlap of any contact (disc–disc or disc–plane) so far [m].
     pub peak_overlap: f64,
-    /// Defer the drift of the frozen tail of the store (see `tail.rs`): exact, and much cheaper
-    /// for long free-flight columns, but positions of the tail are current only after
-    /// [`World::sync_tail`]. Default off; [`World::sync_tail`] must be called before reading
-    /// positions when on.
-    pub defer_tail: bool,
+}
+
+/// The lists' bookkeeping between rebuilds: the free flight and the deferred tail.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ListBook {
+    /// Displacement of the free flight since the last rebuild [m].
+    pub(crate) free_shift: Vec2,
+    /// Untouched discs above this height were frozen at the last rebuild [m] (+∞: none).
+    pub(crate) frozen_above: f64,
     /// Start of the tail (`n_local`: none), see `tail.rs`.
     pub(crate) tail: usize,
     /// Steps the tail has missed.
     pub(crate) tail_lag: u64,
+}
+
+/// The whole simulation: its parameters, its state (the discs, the boundaries, the contact
+/// history inside the neighbour list, time and the momentum given to the boundaries), the
+/// outputs of the last step and the lists' private bookkeeping.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// Physical parameters (read through [`World::params`]).
+    pub(crate) params: Params,
+    /// How the world is stepped.
+    pub options: Options,
+    /// Discs (read through [`World::particles`], which never hands out stale positions).
+    pub(crate) particles: Particles,
+    /// Target and side walls (m_eff = m_p).
+    pub walls: Walls,
+    /// The target plane.
+    pub target: Target,
+    /// Neighbour list with the pair contact history.
+    pub neighbors: NeighborList,
+    /// Accumulated impulses.
+    pub impulses: Impulses,
+    /// Time since first impact [s].
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// What the last step's forces came to.
+    pub out: StepOutputs,
+    /// The lists' bookkeeping.
+    pub(crate) book: ListBook,
 }
 
 impl World {
@@ -189,34 +228,64 @@ impl World {
         let neighbors = NeighborList::new(d.diameter, spec.skin, spec.skin_mobile)?;
         let walls = Walls::new(target_model, side_model, spec.lateral);
         let mut w = World {
-            disc: d,
-            mass,
-            inertia: d.inertia(),
-            pair,
+            params: Params {
+                disc: d,
+                mass,
+                inertia: d.inertia(),
+                pair,
+                dt: spec.dt,
+                max_overlap_fraction: spec.max_overlap_fraction,
+                free_velocity: spec.velocities.first().copied().unwrap_or_default(),
+            },
+            options: Options::default(),
             walls,
             target: Target::new(spec.target_kind, 0.0),
             neighbors,
-            side_force: 0.0,
             impulses: Impulses::default(),
-            dt: spec.dt,
             time: 0.0,
             step: 0,
-            max_overlap_fraction: spec.max_overlap_fraction,
-            target_contacts: 0,
-            free_velocity: spec.velocities.first().copied().unwrap_or_default(),
-            free_shift: Vec2::ZERO,
-            peak_overlap: 0.0,
-            frozen_above: f64::INFINITY,
-            free_flight: true,
-            always_rebuild: false,
-            pair_contacts: 0,
-            defer_tail: false,
-            tail: spec.positions.len(),
-            tail_lag: 0,
+            out: StepOutputs::default(),
+            book: ListBook {
+                free_shift: Vec2::ZERO,
+                frozen_above: f64::INFINITY,
+                tail: spec.positions.len(),
+                tail_lag: 0,
+            },
             particles: Particles::default(),
         };
         std::mem::swap(&mut w.particles, &mut particles);
         Ok(w)
+    }
+
+    /// The physical parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The discs, every position current: the deferred tail (`tail.rs`) is brought up to date
+    /// first (exact; nothing to do when it is).
+    pub fn particles(&mut self) -> &Particles {
+        self.sync_tail();
+        &self.particles
+    }
+
+    /// The discs for changing them (positions current, as [`World::particles`]).
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        self.sync_tail();
+        &mut self.particles
+    }
+
+    /// The discs (positions current), the neighbour list and the parameters, borrowed apart: for
+    /// driving the engine's passes one at a time (tests, the kernels' benchmarks).
+    pub fn split_mut(&mut self) -> (&mut Particles, &mut NeighborList, &Params) {
+        self.sync_tail();
+        (&mut self.particles, &mut self.neighbors, &self.params)
+    }
+
+    /// The discs through a shared reference: `None` while the deferred tail's positions lag
+    /// (take [`World::particles`] or call [`World::sync_tail`] first).
+    pub fn synced_particles(&self) -> Option<&Particles> {
+        (self.book.tail_lag == 0).then_some(&self.particles)
     }
 
     /// Number of owned discs.
@@ -232,35 +301,36 @@ impl World {
     /// Translational kinetic energy of the discs [J], summed over fixed chunks in order.
     pub fn kinetic_energy(&self) -> f64 {
         let p = &self.particles;
-        0.5 * self.mass * chunked_sum(p.n_local, |i| p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i])
+        0.5 * self.params.mass * chunked_sum(p.n_local, |i| p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i])
     }
 
     /// Rotational kinetic energy of the discs [J].
     pub fn rotational_energy(&self) -> f64 {
         let p = &self.particles;
-        0.5 * self.inertia * chunked_sum(p.n_local, |i| p.omega[i] * p.omega[i])
+        0.5 * self.params.inertia * chunked_sum(p.n_local, |i| p.omega[i] * p.omega[i])
     }
 
     /// Linear momentum of the discs [kg·m/s].
     pub fn momentum(&self) -> Vec2 {
         let p = &self.particles;
         Vec2::new(
-            self.mass * chunked_sum(p.n_local, |i| p.vx[i]),
-            self.mass * chunked_sum(p.n_local, |i| p.vy[i]),
+            self.params.mass * chunked_sum(p.n_local, |i| p.vx[i]),
+            self.params.mass * chunked_sum(p.n_local, |i| p.vy[i]),
         )
     }
 
     /// x2 momentum of the discs moving towards the target (v2 < 0) [kg·m/s] (≤ 0).
     pub fn momentum_towards_target(&self) -> f64 {
         let p = &self.particles;
-        self.mass * chunked_sum(p.n_local, |i| p.vy[i].min(0.0))
+        self.params.mass * chunked_sum(p.n_local, |i| p.vy[i].min(0.0))
     }
 
     /// Angular momentum about the origin, orbital plus spin [kg·m²/s].
     pub fn angular_momentum(&self) -> f64 {
         let p = &self.particles;
-        let orbital = self.mass * chunked_sum(p.n_local, |i| p.x[i] * p.vy[i] - p.y[i] * p.vx[i]);
-        orbital + self.inertia * chunked_sum(p.n_local, |i| p.omega[i])
+        let orbital =
+            self.params.mass * chunked_sum(p.n_local, |i| p.x[i] * p.vy[i] - p.y[i] * p.vx[i]);
+        orbital + self.params.inertia * chunked_sum(p.n_local, |i| p.omega[i])
     }
 
     /// Bytes of heap held by the state (particles, lists, scratch).
@@ -323,10 +393,10 @@ impl World {
     pub fn elastic_energy(&self) -> f64 {
         use crate::boundary::Lateral;
         let p = &self.particles;
-        let d = self.disc.diameter;
+        let d = self.params.disc.diameter;
         let r = 0.5 * d;
         let period = self.walls.lateral.period();
-        let (kn, ks) = (self.pair.kn, self.pair.ks);
+        let (kn, ks) = (self.params.pair.kn, self.params.pair.ks);
         let mut e = 0.0;
         for (c, list) in self.neighbors.chunks.iter().enumerate() {
             for k in 0..list.start.len().saturating_sub(1) {

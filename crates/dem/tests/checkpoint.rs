@@ -47,7 +47,7 @@ fn resume_from_a_saved_state_gives_identical_bits() {
         for _ in 0..1500 {
             pb.step(&mut b).unwrap();
         }
-        assert!(a.pair_contacts > 0 || a.target_contacts > 0 || a.neighbors.builds > 10);
+        assert!(a.out.pair_contacts > 0 || a.out.target_contacts > 0 || a.neighbors.builds > 10);
         assert_eq!(
             state_bits(&a),
             state_bits(&b),
@@ -99,11 +99,14 @@ fn states_with_impossible_values_are_refused() {
     // The untouched state is accepted, so the edits below are what is refused.
     let mut b = world(Lateral::Walls { width: 20.0 * D }, TargetKind::Fixed);
     dem::checkpoint::decode_state(&mut b, &mut Reader::new(&state_bits(&a))).unwrap();
-    refused(&|w| w.particles.vx[3] = f64::NAN, "non-finite vx");
-    refused(&|w| w.particles.y[0] = f64::INFINITY, "non-finite y");
-    refused(&|w| w.particles.wall_xi[5][1] = f64::NAN, "wall history");
+    refused(&|w| w.particles_mut().vx[3] = f64::NAN, "non-finite vx");
+    refused(&|w| w.particles_mut().y[0] = f64::INFINITY, "non-finite y");
+    refused(
+        &|w| w.particles_mut().wall_xi[5][1] = f64::NAN,
+        "wall history",
+    );
     refused(&|w| w.target.v = f64::NAN, "target velocity");
-    refused(&|w| w.time += w.dt, "not its step");
+    refused(&|w| w.time += w.params().dt, "not its step");
     refused(
         &|w| {
             let c = &mut w.neighbors.chunks[0];
@@ -126,7 +129,7 @@ fn states_with_impossible_values_are_refused() {
                 .map(|&j| j as usize)
                 .find(|&j| j + 1 < c.start.len() && c.start[j + 1] == c.start[j])
                 .expect("a listed disc with no entries of its own");
-            w.particles.frozen[j] = true;
+            w.particles_mut().frozen[j] = true;
         },
         "damaged neighbour list",
     );

@@ -17,7 +17,7 @@ fn collide(mut w: World, mut overlap: impl FnMut(&World) -> f64) -> (World, f64)
         if ov > 0.0 {
             started = true;
         } else if started {
-            let t_end = w.time - w.dt * (-ov) / (prev - ov);
+            let t_end = w.time - w.params().dt * (-ov) / (prev - ov);
             return (w, t_end);
         }
         prev = ov;
@@ -26,16 +26,16 @@ fn collide(mut w: World, mut overlap: impl FnMut(&World) -> f64) -> (World, f64)
 }
 
 fn pair_overlap(w: &World) -> f64 {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     D - (p.pos(1) - p.pos(0)).norm()
 }
 
 fn target_overlap(w: &World) -> f64 {
-    0.5 * D - w.particles.y[0]
+    0.5 * D - w.synced_particles().expect("positions current").y[0]
 }
 
 fn touching(w: &World) -> f64 {
-    if w.pair_contacts > 0 || w.target_contacts > 0 {
+    if w.out.pair_contacts > 0 || w.out.target_contacts > 0 {
         1.0
     } else {
         -1.0
@@ -54,12 +54,12 @@ fn head_on_disc_disc_restitution_and_duration() {
         let mut s = spec(pos, vel, e, 0.7, Lateral::Open);
         s.dt /= 20.0;
         let w = World::new(s).unwrap();
-        let tc = w.pair.collision_time();
-        let tc_eq5 = -2.0 * e.ln() / w.pair.gamma_n;
+        let tc = w.params().pair.collision_time();
+        let tc_eq5 = -2.0 * e.ln() / w.params().pair.gamma_n;
         assert!((tc / tc_eq5 - 1.0).abs() < 1e-12, "Eq. 5 two ways");
-        let dt = w.dt;
+        let dt = w.params().dt;
         let (w, dur) = collide(w, pair_overlap);
-        let p = &w.particles;
+        let p = w.synced_particles().expect("positions current");
         let i0 = p.index_of(0).unwrap();
         let i1 = p.index_of(1).unwrap();
         let e_meas = (p.vx[i1] - p.vx[i0]) / (2.0 * v);
@@ -85,9 +85,9 @@ fn head_on_disc_wall_restitution_and_duration() {
         s.dt /= 20.0;
         let w = World::new(s).unwrap();
         let tc = w.walls.target_model.collision_time();
-        let dt = w.dt;
+        let dt = w.params().dt;
         let (w, dur) = collide(w, target_overlap);
-        let e_meas = w.particles.vy[0] / v;
+        let e_meas = w.synced_particles().expect("positions current").vy[0] / v;
         assert!(
             (e_meas / e - 1.0).abs() < 0.005,
             "e = {e}: measured {e_meas}"
@@ -98,7 +98,7 @@ fn head_on_disc_wall_restitution_and_duration() {
         );
         // The target received the impulse m v (1 + e) (measured), within round-off.
         let jt = w.impulses.target;
-        assert!((jt / (w.mass * v * (1.0 + e_meas)) - 1.0).abs() < 1e-9);
+        assert!((jt / (w.params().mass * v * (1.0 + e_meas)) - 1.0).abs() < 1e-9);
     }
 }
 
@@ -113,16 +113,16 @@ fn oblique_sliding_impact_gives_the_coulomb_impulse_ratio() {
         let vel = vec![Vec2::new(vt, -vn)];
         let w = World::new(spec(pos, vel, 1.0, mu, Lateral::Open)).unwrap();
         let (w, _) = collide(w, touching);
-        let p = &w.particles;
-        let jn = w.mass * (p.vy[0] + vn);
-        let jt = w.mass * (p.vx[0] - vt);
+        let p = w.synced_particles().expect("positions current");
+        let jn = w.params().mass * (p.vy[0] + vn);
+        let jt = w.params().mass * (p.vx[0] - vt);
         assert!(
             (-jt / jn / mu - 1.0).abs() < 1e-9,
             "μ = {mu}: ratio {}",
             -jt / jn
         );
         // Friction at the bottom of a disc moving in +x1 spins it clockwise: Δω = R·J_t/I.
-        let dw = w.disc.radius() * jt / w.inertia;
+        let dw = w.params().disc.radius() * jt / w.params().inertia;
         assert!((p.omega[0] / dw - 1.0).abs() < 1e-9);
     }
 }
@@ -141,9 +141,9 @@ fn oblique_sticking_impact_spins_the_disc_up_as_the_closed_form_says() {
     s.ks = KN / 3.0;
     s.dt /= 10.0;
     let w = World::new(s).unwrap();
-    let r = w.disc.radius();
+    let r = w.params().disc.radius();
     let (w, _) = collide(w, touching);
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     assert!(
         (p.vx[0] / (vt / 3.0) - 1.0).abs() < 2e-3,
         "v1 = {}",
@@ -194,6 +194,9 @@ fn a_disc_pressed_past_the_target_surface_is_pushed_back() {
         "peak overlap {} D",
         peak / D
     );
-    assert!((w.particles.vy[0] / v - 1.0).abs() < 2e-3, "e = 1 rebound");
-    assert!(w.particles.y[0] > 0.5 * D);
+    assert!(
+        (w.synced_particles().expect("positions current").vy[0] / v - 1.0).abs() < 2e-3,
+        "e = 1 rebound"
+    );
+    assert!(w.synced_particles().expect("positions current").y[0] > 0.5 * D);
 }

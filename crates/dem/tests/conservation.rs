@@ -12,11 +12,11 @@ fn total_energy(w: &World) -> f64 {
 /// (exact for a fixed set of linear contacts; see Hairer, Lubich & Wanner, "Geometric numerical
 /// integration", modified energy of Störmer–Verlet).
 fn discrete_energy(w: &World) -> f64 {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     let f2: f64 = (0..p.n_local)
         .map(|i| p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i])
         .sum();
-    total_energy(w) - w.dt * w.dt / 8.0 * f2 / w.mass
+    total_energy(w) - w.params().dt * w.params().dt / 8.0 * f2 / w.params().mass
 }
 
 #[test]
@@ -40,11 +40,11 @@ fn elastic_frictionless_box_conserves_energy() {
     let (mut contacts, mut free_samples) = (0u64, 0);
     for k in 0..100_000 {
         pipe.step(&mut w).unwrap();
-        contacts += w.pair_contacts;
+        contacts += w.out.pair_contacts;
         if k % 50 == 0 {
             let err = (discrete_energy(&w) / e0 - 1.0).abs();
             worst_any = worst_any.max(err);
-            if w.pair_contacts == 0 && w.target_contacts == 0 && w.elastic_energy() == 0.0 {
+            if w.out.pair_contacts == 0 && w.out.target_contacts == 0 && w.elastic_energy() == 0.0 {
                 worst_free = worst_free.max(err);
                 free_samples += 1;
             }
@@ -78,11 +78,11 @@ fn closed_system_conserves_linear_and_angular_momentum() {
         let mut pipe = Pipeline::new();
         let p0 = w.momentum();
         let l0 = w.angular_momentum();
-        let scale = w.mass * 5.0 * 200.0;
+        let scale = w.params().mass * 5.0 * 200.0;
         let mut contacts = 0;
         for _ in 0..20_000 {
             pipe.step(&mut w).unwrap();
-            contacts += w.pair_contacts;
+            contacts += w.out.pair_contacts;
         }
         assert!(contacts > 1000);
         let p1 = w.momentum();
@@ -114,6 +114,6 @@ fn frictional_angular_momentum_error_is_bounded_by_the_overlap() {
     for _ in 0..20_000 {
         pipe.step(&mut w).unwrap();
     }
-    let lscale = w.mass * 5.0 * 200.0 * 10.0 * D;
+    let lscale = w.params().mass * 5.0 * 200.0 * 10.0 * D;
     assert!((w.angular_momentum() - l0).abs() < 1e-3 * lscale);
 }

@@ -40,8 +40,8 @@ fn run_with(
         .collect();
     let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
     let mut w = World::new(spec(pos, vel, 0.8, 0.7, lateral)).unwrap();
-    w.free_flight = free_flight;
-    w.always_rebuild = always_rebuild;
+    w.options.free_flight = free_flight;
+    w.options.always_rebuild = always_rebuild;
     let mut pipe = Pipeline::new();
     let mut most_frozen = 0;
     let mut impulse = vec![];
@@ -105,7 +105,7 @@ fn with_the_same_rebuilds_the_shortcut_is_bit_identical() {
     let (b, _, ib) = run_with(false, Lateral::Walls { width: 20.0 * D }, true, 0.0);
     assert!(frozen > 500);
     assert_eq!(ia, ib);
-    assert_eq!(a.particles, b.particles);
+    assert_eq!(a.synced_particles(), b.synced_particles());
 }
 
 #[test]
@@ -133,7 +133,7 @@ fn a_disc_far_away_on_a_thin_extent_keeps_the_grid_small() {
     let pos = vec![Vec2::new(0.0, 0.5 * D), Vec2::new(0.0, 1e7 * D)];
     let vel = vec![Vec2::ZERO; 2];
     let mut w = World::new(spec(pos, vel, 0.8, 0.7, Lateral::Open)).unwrap();
-    w.free_flight = false;
+    w.options.free_flight = false;
     let mut p = Pipeline::new();
     p.step(&mut w).unwrap();
     let g = w.neighbors.grid;
@@ -150,7 +150,7 @@ fn tail_run(defer: bool, lateral: Lateral, sync_every: usize) -> (World, usize) 
         .collect();
     let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
     let mut w = World::new(spec(pos, vel, 0.8, 0.7, lateral)).unwrap();
-    w.defer_tail = defer;
+    w.options.defer_tail = defer;
     let mut pipe = Pipeline::new();
     let mut most_deferred = 0;
     for k in 0..3000 {
@@ -193,7 +193,7 @@ fn a_checkpoint_taken_while_the_tail_lags_restores_exactly() {
     let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
     let make = || {
         let mut w = World::new(spec(pos.clone(), vel.clone(), 0.8, 0.7, lateral)).unwrap();
-        w.defer_tail = true;
+        w.options.defer_tail = true;
         w
     };
     let mut full = make();
@@ -225,7 +225,10 @@ fn a_checkpoint_taken_while_the_tail_lags_restores_exactly() {
 
 /// The two worlds hold the same discs bit for bit (names the first difference).
 fn same_discs(a: &World, b: &World) {
-    let (p, q) = (&a.particles, &b.particles);
+    let (p, q) = (
+        a.synced_particles().expect("positions current"),
+        b.synced_particles().expect("positions current"),
+    );
     assert_eq!(p.id, q.id, "disc order");
     for (name, u, v) in [
         ("x", &p.x, &q.x),

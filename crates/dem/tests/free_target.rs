@@ -56,10 +56,10 @@ fn collide(w: &mut World) -> u64 {
     let (mut started, mut in_contact) = (false, 0);
     for _ in 0..1_000_000 {
         pipe.step(w).unwrap();
-        if w.target_contacts > 0 {
+        if w.out.target_contacts > 0 {
             started = true;
             in_contact += 1;
-        } else if started && w.particles.vy[0] > w.target.v {
+        } else if started && w.particles_mut().vy[0] > w.target.v {
             return in_contact;
         }
     }
@@ -68,7 +68,7 @@ fn collide(w: &mut World) -> u64 {
 
 /// Ī_t: target momentum along −x2 over the disc's incoming momentum m_p·V.
 fn it_bar(w: &World) -> f64 {
-    -w.target.momentum() / (w.mass * V)
+    -w.target.momentum() / (w.params().mass * V)
 }
 
 /// The engine's scheme written out for the two bodies alone, in the engine's order of operations
@@ -109,14 +109,14 @@ fn the_engine_steps_a_free_target_exactly_as_velocity_verlet_prescribes() {
     for mbar in [0.5, 1.0, 4.0] {
         let mut w = world(Some(mbar), 10.0);
         collide(&mut w);
-        let mt = mbar * w.mass;
+        let mt = mbar * w.params().mass;
         let m = &w.walls.target_model;
-        let (v, vt, imp) = replica(w.mass, mt, m.kn, m.damp, 0.5 * D, w.dt);
+        let (v, vt, imp) = replica(w.params().mass, mt, m.kn, m.damp, 0.5 * D, w.params().dt);
         let scale = V;
         assert!(
-            (w.particles.vy[0] - v).abs() < 1e-12 * scale,
+            (w.particles_mut().vy[0] - v).abs() < 1e-12 * scale,
             "M̄ = {mbar}: disc v2 {} vs {v}",
-            w.particles.vy[0]
+            w.particles_mut().vy[0]
         );
         assert!(
             (w.target.v - vt).abs() < 1e-12 * scale,
@@ -125,11 +125,11 @@ fn the_engine_steps_a_free_target_exactly_as_velocity_verlet_prescribes() {
         );
         // The engine's impulse record is the target's momentum, to round-off.
         let it = w.impulses.target;
-        assert!((it - imp).abs() < 1e-12 * w.mass * V);
-        assert!((it + mt * w.target.v).abs() < 1e-12 * w.mass * V);
+        assert!((it - imp).abs() < 1e-12 * w.params().mass * V);
+        assert!((it + mt * w.target.v).abs() < 1e-12 * w.params().mass * V);
         // Disc and target together keep the disc's incoming momentum.
-        let total = w.mass * w.particles.vy[0] + mt * w.target.v;
-        assert!((total + w.mass * V).abs() < 1e-12 * w.mass * V);
+        let total = w.params().mass * w.particles_mut().vy[0] + mt * w.target.v;
+        assert!((total + w.params().mass * V).abs() < 1e-12 * w.params().mass * V);
     }
 }
 
@@ -138,8 +138,8 @@ fn the_engine_steps_a_free_target_exactly_as_velocity_verlet_prescribes() {
 fn gamma_rel(w: &World) -> f64 {
     let c = w.walls.target_model.damp;
     match w.target.kind {
-        TargetKind::Fixed => c / w.mass,
-        TargetKind::Free { mass } => c * (w.mass + mass) / (w.mass * mass),
+        TargetKind::Fixed => c / w.params().mass,
+        TargetKind::Free { mass } => c * (w.params().mass + mass) / (w.params().mass * mass),
     }
 }
 
@@ -155,7 +155,7 @@ fn gamma_rel(w: &World) -> f64 {
 /// gave errors between −0.03 and +0.42 times γ'Δt, so the bound holds with room and the test
 /// checks first-order convergence to the closed form.
 fn tolerance(w: &World) -> f64 {
-    0.5 * gamma_rel(w) * w.dt
+    0.5 * gamma_rel(w) * w.params().dt
 }
 
 #[test]
@@ -164,7 +164,7 @@ fn single_disc_on_a_free_target_follows_the_closed_form_of_the_contact_law() {
         // The fixed target first: the realised wall e, and Eq. 20's M̄ → ∞ limit 1 + e.
         let mut wall = world(None, steps_per_tc);
         collide(&mut wall);
-        let e_wall = wall.particles.vy[0] / V;
+        let e_wall = wall.particles_mut().vy[0] / V;
         let tol = tolerance(&wall);
         eprintln!(
             "fixed target, Δt = t_c/{steps_per_tc}: e = {e_wall:.6} ({:+.3}%, tolerance on 1 + e \
@@ -179,7 +179,7 @@ fn single_disc_on_a_free_target_follows_the_closed_form_of_the_contact_law() {
             collide(&mut w);
             let it = it_bar(&w);
             let tol = tolerance(&w);
-            let e_meas = (w.particles.vy[0] - w.target.v) / V;
+            let e_meas = (w.particles_mut().vy[0] - w.target.v) / V;
             eprintln!(
                 "M̄ = {mbar}, Δt = t_c/{steps_per_tc}: Ī_t = {it:.6}, closed form {closed:.6} \
                  ({:+.4}%, tolerance {:.4}%); e' = {e_meas:.6}, closed form {:.6}; Eq. 20 with \
@@ -232,6 +232,6 @@ fn eq20_with_the_nominal_e_overestimates_a_light_target_by_the_reduced_mass_effe
     collide(&mut w);
     let mut wall = world(None, 2000.0);
     collide(&mut wall);
-    let e_wall = wall.particles.vy[0] / V;
+    let e_wall = wall.particles_mut().vy[0] / V;
     assert!((it_bar(&w) / (1.0 + e_wall) - 1.0).abs() < 1e-6);
 }

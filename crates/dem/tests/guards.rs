@@ -21,7 +21,7 @@ fn world() -> World {
 
 /// The stable id of the disc that starts at x1 = `x0`.
 fn id_at(w: &World, x0: f64) -> (usize, u32) {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     let i = (0..p.n_local)
         .find(|&i| (p.x[i] - x0).abs() < 1e-3 * D)
         .unwrap();
@@ -34,7 +34,7 @@ fn a_non_finite_velocity_stops_the_step_naming_the_disc() {
     let mut pipe = Pipeline::new();
     pipe.step(&mut w).unwrap();
     let (i, id) = id_at(&w, 10.0 * D);
-    w.particles.vx[i] = f64::NAN;
+    w.particles_mut().vx[i] = f64::NAN;
     match pipe.step(&mut w) {
         Err(DemError::NonFinite { id: got, step, .. }) => {
             assert_eq!((got, step), (id, 1));
@@ -51,8 +51,8 @@ fn an_overlap_above_the_limit_stops_the_step_naming_both_discs() {
     // Two discs put at 0.1 D overlap (twice the limit), at rest: the next force pass sees it.
     let (i, a) = id_at(&w, 5.0 * D);
     let (j, b) = id_at(&w, 10.0 * D);
-    w.particles.x[j] = w.particles.x[i] + 0.9 * D;
-    w.always_rebuild = true;
+    w.particles_mut().x[j] = w.particles_mut().x[i] + 0.9 * D;
+    w.options.always_rebuild = true;
     match pipe.step(&mut w) {
         Err(DemError::Overlap {
             id,
@@ -78,8 +78,8 @@ fn a_disc_past_a_side_wall_stops_the_step_as_escaped() {
     pipe.step(&mut w).unwrap();
     let (i, id) = id_at(&w, 15.0 * D);
     // Far past the wall at x1 = W, so far that no plane can have checked it.
-    w.particles.x[i] = 30.0 * D;
-    w.always_rebuild = true;
+    w.particles_mut().x[i] = 30.0 * D;
+    w.options.always_rebuild = true;
     match pipe.step(&mut w) {
         Err(DemError::Escaped {
             id: got, through, ..

@@ -29,7 +29,7 @@ fn run(skin_d: f64, period: bool) -> (World, u64) {
     let mut contacts = 0;
     for _ in 0..3000 {
         pipe.step(&mut w).unwrap();
-        contacts += w.pair_contacts;
+        contacts += w.out.pair_contacts;
     }
     assert!(
         contacts > 20_000,
@@ -40,7 +40,7 @@ fn run(skin_d: f64, period: bool) -> (World, u64) {
 }
 
 fn by_id(w: &World) -> Vec<(f64, f64, f64)> {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     let mut v: Vec<(u32, f64, f64, f64)> = (0..p.n_local)
         .map(|i| (p.id[i], p.x[i], p.y[i], p.omega[i]))
         .collect();
@@ -50,7 +50,7 @@ fn by_id(w: &World) -> Vec<(f64, f64, f64)> {
 
 /// Every contact's ξ, by the stable ids of its discs (lower id first).
 fn histories(w: &World) -> std::collections::BTreeMap<(u32, u32), f64> {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     let mut out = std::collections::BTreeMap::new();
     for i in 0..p.n_local {
         for j in i + 1..p.n_local {
@@ -86,9 +86,10 @@ fn every_rebuild_carries_each_contact_history_exactly() {
             for _ in 0..=neighbor::SORT_EVERY {
                 sorts += c.neighbors.sorts_next() as u32;
                 let (n, period) = (c.len(), c.walls.lateral.period());
-                c.neighbors
+                let (particles, neighbors, _) = c.split_mut();
+                neighbors
                     .rebuild(
-                        &mut c.particles,
+                        particles,
                         period,
                         f64::INFINITY,
                         n,

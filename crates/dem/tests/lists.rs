@@ -60,13 +60,13 @@ fn listed(w: &World) -> Vec<Vec<u32>> {
 }
 
 fn gap(w: &World, i: usize, j: usize) -> f64 {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     separation(w, (p.x[i], p.y[i]), (p.x[j], p.y[j]))
 }
 
 /// Distance of the reference positions (those the lists were built from).
 fn ref_gap(w: &World, i: usize, j: usize) -> f64 {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     separation(w, (p.x_ref[i], p.y_ref[i]), (p.x_ref[j], p.y_ref[j]))
 }
 
@@ -86,7 +86,7 @@ fn check(lateral: Lateral, seed: u64, free_flight: bool) {
 
 /// Steps `w`, checking the lists against brute force at every step; returns it.
 fn check_world(mut w: World, free_flight: bool, steps: usize) -> World {
-    w.free_flight = free_flight;
+    w.options.free_flight = free_flight;
     let mut pipe = Pipeline::new();
     let (s, sm) = (w.neighbors.skin, w.neighbors.skin_mobile);
     let mut builds = 0;
@@ -98,7 +98,7 @@ fn check_world(mut w: World, free_flight: bool, steps: usize) -> World {
         }
         let lists = listed(&w);
         let n = w.len();
-        let p = &w.particles;
+        let p = w.synced_particles().expect("positions current");
         if w.neighbors.builds != builds {
             builds = w.neighbors.builds;
             let mobile = p.mobile.iter().filter(|&&m| m).count();
@@ -258,10 +258,10 @@ fn a_narrow_periodic_column_falls_back_to_one_skin() {
     let mut pipe = Pipeline::new();
     for _ in 0..50 {
         pipe.step(&mut w).unwrap();
-        assert!(w.particles.mobile.iter().all(|&m| !m));
+        assert!(w.particles_mut().mobile.iter().all(|&m| !m));
     }
     // A little wider (4.5 D), and the falling discs near the target are mobile.
-    let pos = (0..w.len()).map(|i| w.particles.pos(i)).collect();
+    let pos = (0..w.len()).map(|i| w.particles_mut().pos(i)).collect();
     let vel = vec![Vec2::new(0.0, -40.0); w.len()];
     let mut w = World::new(spec(
         pos,
@@ -272,7 +272,7 @@ fn a_narrow_periodic_column_falls_back_to_one_skin() {
     ))
     .unwrap();
     Pipeline::new().step(&mut w).unwrap();
-    assert!(w.particles.mobile.iter().any(|&m| m));
+    assert!(w.particles_mut().mobile.iter().any(|&m| m));
 }
 
 #[test]

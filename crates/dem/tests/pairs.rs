@@ -15,7 +15,7 @@ type Contacts = Vec<(usize, usize, f64)>;
 /// Forces, torques and histories of every touching pair by brute force, from the fresh state
 /// (all histories zero): what the first force evaluation must give.
 fn brute(w: &World) -> (Loads, Contacts) {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     let n = p.n_local;
     let width = w.walls.lateral.period().unwrap();
     let r = 0.5 * D;
@@ -34,7 +34,10 @@ fn brute(w: &World) -> (Loads, Contacts) {
             let u = Vec2::new(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j]);
             let spin = r * (p.omega[i] + p.omega[j]);
             let mut xi = 0.0;
-            let (fc, ft) = w.pair.force(D - d, nrm, u, spin, w.dt, &mut xi);
+            let (fc, ft) = w
+                .params()
+                .pair
+                .force(D - d, nrm, u, spin, w.params().dt, &mut xi);
             f[i][0] += fc.x;
             f[i][1] += fc.y;
             f[i][2] += r * ft;
@@ -57,8 +60,8 @@ fn check_against_brute_force(cols: usize, rows: usize, reach: usize) {
     );
     let (f, xis) = brute(&w);
     assert!(xis.len() > 3 * w.len() / 2, "{} contacts", xis.len());
-    assert_eq!(w.pair_contacts as usize, xis.len());
-    let p = &w.particles;
+    assert_eq!(w.out.pair_contacts as usize, xis.len());
+    let p = w.synced_particles().expect("positions current");
     let scale = f
         .iter()
         .flat_map(|a| a.iter())
@@ -111,7 +114,7 @@ fn pair_forces_are_the_same_bits_on_one_two_and_three_threads() {
                 for _ in 0..200 {
                     pipe.step(&mut w).unwrap();
                 }
-                let p = &w.particles;
+                let p = w.synced_particles().expect("positions current");
                 let bits: Vec<u64> = [&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.tq]
                     .iter()
                     .flat_map(|a| a.iter().map(|v| v.to_bits()))
@@ -133,13 +136,13 @@ fn bits_after(mut w: World, kernel: Kernel, steps: usize) -> Vec<u64> {
     for _ in 0..steps {
         pipe.step(&mut w).unwrap();
     }
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     let mut bits: Vec<u64> = [&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.tq]
         .iter()
         .flat_map(|a| a.iter().map(|v| v.to_bits()))
         .collect();
     bits.push(w.impulses.target.to_bits());
-    bits.push(w.peak_overlap.to_bits());
+    bits.push(w.out.peak_overlap.to_bits());
     bits
 }
 
@@ -150,15 +153,16 @@ fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
     let period = w.walls.lateral.period();
     let n = w.len();
     for k in [Kernel::scalar(), kernel] {
+        let (particles, neighbors, params) = w.split_mut();
         pairs::pair_forces(
             k,
-            &mut w.particles,
+            particles,
             n,
-            &mut w.neighbors.chunks,
-            &w.pair,
+            &mut neighbors.chunks,
+            &params.pair,
             D,
             period,
-            w.dt,
+            params.dt,
             &dem::Cuts::default(),
             &mut stats,
         );

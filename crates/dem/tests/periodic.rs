@@ -37,7 +37,7 @@ fn pair(xc: f64, u: f64) -> World {
 
 /// Per disc id: (x, y, vx, vy, ω, fx, fy, τ).
 fn state(w: &World) -> [[f64; 8]; 2] {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     let mut out = [[0.0; 8]; 2];
     for (id, o) in out.iter_mut().enumerate() {
         let i = p.index_of(id as u32).unwrap();
@@ -50,7 +50,7 @@ fn state(w: &World) -> [[f64; 8]; 2] {
 
 /// Tangential history ξ of the pair of disc ids 0 and 1 (0 if not listed).
 fn pair_xi(w: &World) -> f64 {
-    let p = &w.particles;
+    let p = w.synced_particles().expect("positions current");
     let (i, j) = (p.index_of(0).unwrap(), p.index_of(1).unwrap());
     w.neighbors.history(i, j).unwrap_or(0.0)
 }
@@ -84,7 +84,7 @@ fn a_contact_carried_across_the_periodic_boundary_matches_the_same_contact_elsew
     for _ in 0..400 {
         pa.step(&mut a).unwrap();
         let sa = state(&a);
-        if a.pair_contacts > 0 {
+        if a.out.pair_contacts > 0 {
             steps_in_contact += 1;
         }
         // Between rebuilds positions run on past W; at a rebuild they are wrapped into [0, W).
@@ -98,7 +98,7 @@ fn a_contact_carried_across_the_periodic_boundary_matches_the_same_contact_elsew
                     s[0] / D
                 );
             }
-            if (sa[0][0] - sa[1][0]).abs() > 0.5 * W && a.pair_contacts > 0 {
+            if (sa[0][0] - sa[1][0]).abs() > 0.5 * W && a.out.pair_contacts > 0 {
                 straddling_rebuilds += 1;
                 xi_at_straddle = xi_at_straddle.max(pair_xi(&a).abs());
             }
@@ -106,7 +106,7 @@ fn a_contact_carried_across_the_periodic_boundary_matches_the_same_contact_elsew
         for (b, pb, shift, u) in refs.iter_mut() {
             pb.step(b).unwrap();
             let sb = state(b);
-            assert_eq!(a.pair_contacts, b.pair_contacts, "step {}", a.step);
+            assert_eq!(a.out.pair_contacts, b.out.pair_contacts, "step {}", a.step);
             for (p, q) in sa.iter().zip(&sb) {
                 let dx = neighbor::min_image(p[0] - q[0] - *shift - (U - *u) * a.time, W);
                 worst_x = worst_x.max(dx.abs()).max((p[1] - q[1]).abs());
@@ -125,7 +125,7 @@ fn a_contact_carried_across_the_periodic_boundary_matches_the_same_contact_elsew
     }
     // The scenario happened as designed.
     assert!(steps_in_contact > 50, "{steps_in_contact} steps in contact");
-    assert_eq!(a.pair_contacts, 0, "the collision must be over");
+    assert_eq!(a.out.pair_contacts, 0, "the collision must be over");
     assert!(beyond_w, "no disc ran past x1 = W before a rebuild");
     assert!(
         straddling_rebuilds >= 2,
@@ -180,8 +180,8 @@ fn a_lone_disc_reappears_at_the_other_side_after_a_rebuild() {
     for _ in 0..200 {
         let before = w.neighbors.builds;
         pipe.step(&mut w).unwrap();
-        unwrapped += w.dt * U;
-        let x = w.particles.x[0];
+        unwrapped += w.params().dt * U;
+        let x = w.particles_mut().x[0];
         if w.neighbors.builds > before {
             assert!((0.0..W).contains(&x), "x = {} D", x / D);
         }
@@ -192,12 +192,12 @@ fn a_lone_disc_reappears_at_the_other_side_after_a_rebuild() {
             wrapped_once = true;
             assert!((x - (unwrapped - W)).abs() < 1e-12 * W);
         }
-        assert_eq!(w.particles.vx[0], U);
-        assert_eq!(w.particles.vy[0], 0.0);
+        assert_eq!(w.particles_mut().vx[0], U);
+        assert_eq!(w.particles_mut().vy[0], 0.0);
     }
     assert!(wrapped_once, "the disc was never wrapped");
     assert!(
-        w.particles.x[0] < 0.5 * W,
+        w.particles_mut().x[0] < 0.5 * W,
         "it ends near the start of the strip"
     );
 }
