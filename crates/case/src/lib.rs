@@ -12,6 +12,7 @@ pub mod run;
 pub mod series;
 pub mod setup;
 pub mod spec;
+mod validate;
 
 pub use error::CaseError;
 pub use initial::{
