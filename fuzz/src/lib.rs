@@ -13,12 +13,12 @@
 //! - `checkpoint`: `case::checkpoint::parse` of the input as read from disk and, with its CRC-32
 //!   appended (so that mutations get past the checksum), `Run::restore` into a small run built
 //!   from [`CHECKPOINT_CASE`] (not yet stepping the restored run: README, finding 4).
-//! - `case_toml`: `sandslug`'s own `parse_case` (crates/cli/src/config.rs, compiled in here)
-//!   with `--set` overrides, `CaseFile::validate`, the derived values `sandslug check` prints,
+//! - `case_toml`: `sandslug`'s own `parse_case` (`study::config`, the library the binary loads
+//!   cases with) with `--set` overrides, `CaseFile::validate`, the derived values `sandslug check` prints,
 //!   and the resolved file (what `case.toml` records) serialises and validates again.
 //!
 //! The same inputs run in normal CI through `crates/case/tests/fuzz_corpus.rs` and
-//! `crates/cli/tests/fuzz_corpus.rs`, which read `fuzz/corpus/`.
+//! `crates/study/tests/fuzz_corpus.rs`, which read `fuzz/corpus/`.
 
 use case::checkpoint::Parsed;
 use case::packing::Lateral;
@@ -29,10 +29,7 @@ use case::{
 };
 use std::sync::OnceLock;
 
-/// `sandslug`'s case loading, compiled from the CLI's own source (the CLI is a binary crate).
-#[allow(dead_code)]
-#[path = "../../crates/cli/src/config.rs"]
-mod config;
+use study::config;
 
 /// Disc diameters [m] each LAMMPS/CSV input is tried with: the default D (which the fixtures
 /// use) and 1 m (so that small integers in the input are whole diameters).

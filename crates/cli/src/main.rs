@@ -1,17 +1,8 @@
 //! `sandslug`: sand columns striking rigid targets.
 
-mod bench;
-mod checkpoints;
 mod commands;
-mod compare;
-mod config;
-mod figures;
-mod lammps;
-mod output;
-mod paper;
-mod report;
-mod snapshots;
-mod sweep;
+mod console;
+mod progress;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -120,7 +111,7 @@ enum Command {
     Bench {
         /// Which case.
         #[arg(long, value_enum, default_value = "b1")]
-        case: bench::BenchCase,
+        case: BenchCase,
         /// Worker threads.
         #[arg(long)]
         threads: Option<usize>,
@@ -179,12 +170,25 @@ enum Command {
     },
 }
 
-/// A run stopped by SIGINT or SIGTERM after writing its checkpoint (exit code 130).
-#[derive(Debug, thiserror::Error)]
-#[error("{message}")]
-pub struct Interrupted {
-    /// What happened and how to resume.
-    pub message: String,
+/// The benchmark cases.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum BenchCase {
+    /// W = 100 D, H = 1000 D, ρ̄ = 0.2, 20,000 steps.
+    B1,
+    /// W = 100 D, H = 500 D, ρ̄ = 0.4, 24,000 steps.
+    Dense,
+    /// Problem A at paper scale: W = 500 D, ρ̄ = 0.2, v̄0 = 0.304, t̄ = 4000.
+    PaperA,
+}
+
+impl From<BenchCase> for study::bench::BenchCase {
+    fn from(b: BenchCase) -> Self {
+        match b {
+            BenchCase::B1 => study::bench::BenchCase::B1,
+            BenchCase::Dense => study::bench::BenchCase::Dense,
+            BenchCase::PaperA => study::bench::BenchCase::PaperA,
+        }
+    }
 }
 
 /// A closed standard output (`sandslug sweep S --dry-run | head -2`) ends the program quietly
@@ -224,20 +228,20 @@ fn main() -> ExitCode {
             out,
             sets,
             threads,
-        } => compare::compare(&case, out, &sets, threads),
+        } => commands::compare(&case, out, &sets, threads),
         Command::Export {
             what: ExportWhat::Lammps { case, dir, sets },
-        } => lammps::export(&case, &dir, &sets),
-        Command::CompareLammps { dir, np, threads } => lammps::compare(&dir, np, threads),
+        } => commands::export_lammps(&case, &dir, &sets),
+        Command::CompareLammps { dir, np, threads } => commands::compare_lammps(&dir, np, threads),
         Command::Check { case, sets } => commands::check(&case, &sets),
-        Command::Demo { out, threads } => commands::demo(out, threads),
+        Command::Demo { out, threads } => commands::demo(&out, threads),
         Command::Bench {
             case,
             threads,
             steps,
             sets,
             write_data,
-        } => bench::bench(case, threads, steps, &sets, write_data),
+        } => commands::bench(case.into(), threads, steps, &sets, write_data),
         Command::Sweep {
             sweep,
             out,
@@ -246,7 +250,7 @@ fn main() -> ExitCode {
             threads,
             limit,
             dry_run,
-        } => sweep::command(&sweep, out, &sets, jobs, threads, limit, dry_run),
+        } => commands::sweep(&sweep, out, &sets, jobs, threads, limit, dry_run),
         Command::Paper {
             fig,
             scale,
@@ -254,16 +258,16 @@ fn main() -> ExitCode {
             jobs,
             threads,
             dry_run,
-        } => paper::command(&fig, &scale, out, jobs, threads, dry_run),
+        } => commands::paper(&fig, &scale, out, jobs, threads, dry_run),
     };
     match res {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            if let Some(ie) = e.downcast_ref::<config::InputError>() {
+            if let Some(ie) = e.downcast_ref::<study::config::InputError>() {
                 eprintln!("error: {ie}");
                 return ExitCode::from(2);
             }
-            if let Some(i) = e.downcast_ref::<Interrupted>() {
+            if let Some(i) = e.downcast_ref::<study::Interrupted>() {
                 eprintln!("{i}");
                 return ExitCode::from(130);
             }

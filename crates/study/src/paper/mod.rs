@@ -19,9 +19,10 @@ pub mod figs;
 pub mod sizes;
 pub mod sweeps;
 
+use crate::interrupt::Interrupt;
 use crate::sweep::console::{hms, Console};
 use crate::sweep::exec::Options;
-use crate::sweep::{run_sweep, Done};
+use crate::sweep::{run_sweep, Done, StartConsole};
 use anyhow::{bail, Result};
 use claims::Claim;
 pub use sizes::{Scale, Sizes};
@@ -76,7 +77,7 @@ pub struct Ctx<'a> {
     /// Output folder.
     pub out: PathBuf,
     opts: Options,
-    console: &'a Console,
+    console: &'a dyn Console,
     cache: HashMap<String, Rc<Done>>,
     asked: Vec<String>,
 }
@@ -258,15 +259,35 @@ fn plan(figs: &[&str], scale: Scale) -> Result<()> {
     Ok(())
 }
 
-/// `sandslug paper`.
-pub fn command(
-    fig: &str,
-    scale: &str,
-    out: Option<PathBuf>,
-    jobs: Option<usize>,
-    threads: Option<usize>,
-    dry_run: bool,
-) -> Result<()> {
+/// `sandslug paper`: what the command line gives it.
+pub struct PaperCommand<'a> {
+    /// A figure id of [`FIGURES`] or `all`.
+    pub fig: &'a str,
+    /// `quick`, `paper` or `tiny`.
+    pub scale: &'a str,
+    /// Output folder (default: out/paper-<scale>).
+    pub out: Option<PathBuf>,
+    /// Points run at once (default: one per thread).
+    pub jobs: Option<usize>,
+    /// Worker threads in all (default: all cores).
+    pub threads: Option<usize>,
+    /// Validate every run of the figures and print their number and cost; run nothing.
+    pub dry_run: bool,
+    /// Stops the runs when raised.
+    pub interrupt: Interrupt,
+}
+
+/// `sandslug paper`: redraw the figure(s), running or resuming their sweeps with the console
+/// `start_console` makes.
+pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
+    let PaperCommand {
+        fig,
+        scale,
+        jobs,
+        threads,
+        dry_run,
+        ..
+    } = *cmd;
     let Some(scale) = Scale::parse(scale) else {
         return Err(crate::config::InputError::Set {
             arg: format!("--scale {scale}"),
@@ -295,19 +316,27 @@ pub fn command(
     if dry_run {
         return plan(&figs, scale);
     }
-    let out = out.unwrap_or_else(|| PathBuf::from(format!("out/paper-{}", scale.name())));
+    let out = cmd
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/paper-{}", scale.name())));
     // Many small runs: by default one point per core.
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = threads.unwrap_or(cores);
-    let opts = Options::new(Some(jobs.unwrap_or(threads)), Some(threads), None);
+    let opts = Options::new(
+        Some(jobs.unwrap_or(threads)),
+        Some(threads),
+        None,
+        cmd.interrupt.clone(),
+    );
     std::fs::create_dir_all(&out)
         .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", out.display()))?;
-    let console = Console::start(&out.join("paper.log"));
+    let console = start_console(&out.join("paper.log"));
     let mut ctx = Ctx {
         z: Sizes::of(scale),
         out: out.clone(),
         opts,
-        console: &console,
+        console: console.as_ref(),
         cache: HashMap::new(),
         asked: vec![],
     };

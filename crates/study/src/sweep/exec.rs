@@ -16,6 +16,9 @@ use super::console::{hms, Console};
 use super::file::Sweep;
 use super::points::{point_label, Point};
 use super::table::{sweep_csv, timings_csv, Ordered, TableRow};
+use crate::driver::Quiet;
+use crate::execute::{execute_with, RunOptions};
+use crate::interrupt::Interrupt;
 use crate::output::write_atomic;
 use anyhow::{anyhow, Context, Result};
 use case::Case;
@@ -33,11 +36,18 @@ pub struct Options {
     pub threads: usize,
     /// Run at most this many unfinished points, then stop (the rest stay unfinished).
     pub limit: Option<usize>,
+    /// Stops the running points (after their checkpoints) and the sweep when raised.
+    pub interrupt: Interrupt,
 }
 
 impl Options {
     /// `jobs` and `threads` with defaults (1 job, every core).
-    pub fn new(jobs: Option<usize>, threads: Option<usize>, limit: Option<usize>) -> Options {
+    pub fn new(
+        jobs: Option<usize>,
+        threads: Option<usize>,
+        limit: Option<usize>,
+        interrupt: Interrupt,
+    ) -> Options {
         let threads = threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
             .max(1);
@@ -45,6 +55,7 @@ impl Options {
             jobs: jobs.unwrap_or(1).max(1),
             threads,
             limit,
+            interrupt,
         }
     }
 }
@@ -100,7 +111,7 @@ pub fn finished(dir: &Path, p: &Point) -> Option<Ordered> {
     Ordered::parse(&summary).ok()
 }
 
-fn run_point(dir: &Path, p: &Point) -> Result<Ordered> {
+fn run_point(dir: &Path, p: &Point, interrupt: &Interrupt) -> Result<Ordered> {
     let pd = points_dir(dir);
     let final_dir = pd.join(&p.dir_name);
     let partial = pd.join(format!(".partial-{}", p.dir_name));
@@ -112,11 +123,12 @@ fn run_point(dir: &Path, p: &Point) -> Result<Ordered> {
     }
     // The foam FE overlay of a DEM run's own figures is left out: a sweep runs the foam
     // models as points of their own when it wants them.
-    let opts = crate::commands::RunOptions {
+    let opts = RunOptions {
         foam_overlay: false,
         resume,
+        interrupt: interrupt.clone(),
     };
-    if let Err(e) = crate::commands::execute_with(&p.loaded, &partial, &opts) {
+    if let Err(e) = execute_with(&p.loaded, &partial, &opts, &mut Quiet) {
         // A checkpoint left by a run of another case (the sweep file changed since), or a
         // damaged one, is refused as an input error: start that point afresh instead.
         if !(resume && e.downcast_ref::<crate::config::InputError>().is_some()) {
@@ -124,11 +136,11 @@ fn run_point(dir: &Path, p: &Point) -> Result<Ordered> {
         }
         std::fs::remove_dir_all(&partial)
             .with_context(|| format!("cannot remove {}", partial.display()))?;
-        let fresh = crate::commands::RunOptions {
-            foam_overlay: false,
+        let fresh = RunOptions {
             resume: false,
+            ..opts
         };
-        crate::commands::execute_with(&p.loaded, &partial, &fresh)?;
+        execute_with(&p.loaded, &partial, &fresh, &mut Quiet)?;
     }
     if final_dir.exists() {
         let stale = pd.join(format!(".stale-{}", p.dir_name));
@@ -228,7 +240,7 @@ pub fn run(
     points: &[Point],
     dir: &Path,
     opts: &Options,
-    console: &Console,
+    console: &dyn Console,
     name: &str,
 ) -> Result<Outcome> {
     let start = Instant::now();
@@ -280,8 +292,9 @@ pub fn run(
     });
     let next = AtomicUsize::new(0);
     let finished_flag = AtomicBool::new(false);
-    // SIGINT/SIGTERM: running DEM points write their checkpoint and stop; no new point starts.
-    let signal = crate::checkpoints::interrupt_flag();
+    // On an interrupt, running DEM points write their checkpoint and stop; no new point starts.
+    let interrupt = &opts.interrupt;
+    interrupt.arm();
     let stopped = AtomicBool::new(false);
     let per_job = (opts.threads / opts.jobs).max(1);
     let jobs = opts.jobs.min(todo.len()).max(1);
@@ -322,7 +335,7 @@ pub fn run(
                     .build()
                     .context("cannot set up a thread pool")?;
                 loop {
-                    if stopped.load(Ordering::SeqCst) || crate::checkpoints::interrupted(&signal) {
+                    if stopped.load(Ordering::SeqCst) || interrupt.raised() {
                         stopped.store(true, Ordering::SeqCst);
                         return Ok(());
                     }
@@ -336,7 +349,7 @@ pub fn run(
                         st.running += 1;
                     }
                     let t0 = Instant::now();
-                    let res = pool.install(|| run_point(dir, p));
+                    let res = pool.install(|| run_point(dir, p, interrupt));
                     let secs = t0.elapsed().as_secs_f64();
                     let mut st = match state.lock() {
                         Ok(g) => g,

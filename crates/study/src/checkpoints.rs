@@ -1,7 +1,7 @@
-//! Checkpoint files and signals for `sandslug run`: `DIR/checkpoint.bin` is written atomically
-//! (temporary file, fsync, rename) every `run.checkpoint_every_t_bar` of simulated time (or every
-//! few minutes of wall time when not set), on SIGINT/SIGTERM, and when a guard stops the run;
-//! `--resume` continues from it to the same bits.
+//! Checkpoint files: `DIR/checkpoint.bin` is written atomically (temporary file, fsync, rename)
+//! every `run.checkpoint_every_t_bar` of simulated time (or every few minutes of wall time when
+//! not set), on an interrupt (SIGINT/SIGTERM), and when a guard stops the run (the schedule is
+//! the [`crate::driver`]'s); `--resume` continues from it to the same bits.
 
 use crate::output::write_atomic;
 use crate::snapshots::SnapshotFiles;
@@ -10,8 +10,6 @@ use case::checkpoint::{self, Parsed};
 use case::Run;
 use dem::codec::{Reader, Writer};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 /// File name of the checkpoint inside the output folder.
 pub const FILE: &str = "checkpoint.bin";
@@ -22,24 +20,6 @@ pub const DEFAULT_WALL_INTERVAL: f64 = 300.0;
 /// Path of the checkpoint in `out`.
 pub fn path(out: &Path) -> PathBuf {
     out.join(FILE)
-}
-
-/// Set on SIGINT or SIGTERM.
-pub fn interrupt_flag() -> Arc<AtomicBool> {
-    static FLAG: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
-    FLAG.get_or_init(|| {
-        let f = Arc::new(AtomicBool::new(false));
-        for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-            let _ = signal_hook::flag::register(sig, Arc::clone(&f));
-        }
-        f
-    })
-    .clone()
-}
-
-/// True once a stop was requested.
-pub fn interrupted(flag: &AtomicBool) -> bool {
-    flag.load(Ordering::Relaxed)
 }
 
 fn encode_snapshots(s: &SnapshotFiles) -> Vec<u8> {

@@ -1,20 +1,16 @@
-//! The fuzz corpora (`fuzz/corpus/`, see fuzz/README.md) replayed in normal CI through the CLI's
-//! own loading code (src/config.rs, compiled in here as the fuzz target `case_toml` does):
+//! The fuzz corpora (`fuzz/corpus/`, see fuzz/README.md) replayed in normal CI through the
+//! `sandslug` binary's loading code (`study::config`, which the fuzz target `case_toml` calls):
 //! `parse_case` with the `--set` arguments an input carries after a `#%set` line, validation and
 //! the resolved `case.toml` read back; and every LAMMPS data and CSV input of the corpora as a
 //! `column.initial` file through `initial_positions`. Nothing may panic.
-
-#[allow(dead_code)]
-#[path = "../src/config.rs"]
-mod config;
 
 /// The corpus files, the replay and the `#%set` split, shared with the case crate's replay.
 #[path = "../../case/tests/fuzz_replay/mod.rs"]
 mod fuzz_replay;
 
-use config::{initial_positions, parse_case, InputError, Loaded};
 use fuzz_replay::{corpus, corpus_dir, replay, split_sets};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use study::config::{initial_positions, parse_case, InputError, Loaded};
 
 /// What the fuzz target `case_toml` does with one input.
 fn load(text: &str) {

@@ -13,8 +13,10 @@
 //! momentum it gave up, c_pys(t) − c_pys(0), is the impulse of the target plus the side walls
 //! (the target's alone with frictionless walls).
 
-use crate::commands::{execute_with, p_dt, set_threads, RunOptions};
 use crate::config::{initial_positions, load_case, InputError};
+use crate::driver::Observer;
+use crate::execute::{execute_with, p_dt, RunOptions};
+use crate::interrupt::Interrupt;
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use case::spec::{Case, Height, ModelKind, Sides, TargetSpec};
@@ -243,9 +245,14 @@ fn need(dir: &Path, name: &str) -> Result<(), InputError> {
     }
 }
 
-/// `sandslug compare-lammps DIR`.
-pub fn compare(dir: &Path, np: usize, threads: Option<usize>) -> Result<()> {
-    set_threads(threads)?;
+/// `sandslug compare-lammps DIR`: sandslug's run (stopped when `interrupt` is raised, its
+/// progress reported to `observer`), then LAMMPS with `np` MPI ranks, then the comparison.
+pub fn compare(
+    dir: &Path,
+    np: usize,
+    interrupt: &Interrupt,
+    observer: &mut dyn Observer,
+) -> Result<()> {
     for f in ["in.sandslug", "column.data", "case.toml"] {
         need(dir, f)?;
     }
@@ -297,8 +304,10 @@ pub fn compare(dir: &Path, np: usize, threads: Option<usize>) -> Result<()> {
         &dir.join("sandslug"),
         &RunOptions {
             foam_overlay: false,
-            ..RunOptions::default()
+            resume: false,
+            interrupt: interrupt.clone(),
         },
+        observer,
     )?;
     println!("== LAMMPS ({prog}, {np} rank(s)) ==");
     let ldir = dir.join("lammps");

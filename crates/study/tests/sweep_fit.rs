@@ -1,9 +1,6 @@
 //! The least-squares fit of Eq. 20 (Ī_t^ss = M̄/(1 + M̄)·(1 + e_eff)) used for `fits.csv`.
 
-#[path = "../src/sweep/fit.rs"]
-mod fit;
-
-use fit::{fit_e_eff, share};
+use study::sweep::fit::{fit_e_eff, share};
 
 const MBARS: [f64; 9] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, f64::INFINITY];
 

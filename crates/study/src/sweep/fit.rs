@@ -6,8 +6,6 @@
 //! e_eff = Σ a_i (y_i − a_i) / Σ a_i², with residuals r_i = y_i − a_i(1 + e_eff),
 //! residual standard deviation s = sqrt(Σ r_i²/(n − 1)) (one fitted parameter) and standard
 //! error of e_eff s/sqrt(Σ a_i²).
-//!
-//! Self-contained (no crate dependencies) so that the integration tests include it directly.
 
 /// A fit of Eq. 20.
 #[derive(Clone, Copy, Debug, PartialEq)]

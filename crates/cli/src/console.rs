@@ -1,29 +1,31 @@
-//! What a sweep shows on the terminal: one progress line (points done, running, ETA).
+//! The terminal console of `sandslug sweep` and `sandslug paper`: one progress line (points
+//! done, running, ETA).
 //!
-//! Each point runs through `commands::execute`, which draws its own progress bar and prints
-//! its summary. With several points running at once those would fight over the terminal, so
-//! while a sweep runs on a terminal (stderr is a TTY, Unix) the process's stdout and stderr
-//! are pointed at `DIR/sweep.log` and the sweep draws its single line on the terminal it
-//! kept; both are put back when the sweep ends. Off a terminal nothing is redirected: each
-//! point's output goes where it always goes and the sweep prints one line per finished point.
+//! Each point prints its summary. With several points running at once those would fight over
+//! the terminal, so while a sweep runs on a terminal (stderr is a TTY, Unix) the process's
+//! stdout and stderr are pointed at `DIR/sweep.log` and the sweep draws its single line on the
+//! terminal it kept; both are put back when the sweep ends. Off a terminal nothing is
+//! redirected: each point's output goes where it always goes and the sweep prints one line per
+//! finished point ([`study::sweep::console::Plain`]).
 
 use std::fs::File;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::sync::Mutex;
+use study::sweep::console::Console;
 
 /// The sweep's view of the terminal.
-pub struct Console {
+pub struct Terminal {
     term: Mutex<Option<File>>,
     #[cfg(unix)]
     saved: Option<(i32, i32)>,
     status_shown: Mutex<bool>,
 }
 
-impl Console {
+impl Terminal {
     /// A console that never redirects (lines go to stderr).
-    pub fn plain() -> Console {
-        Console {
+    pub fn plain() -> Terminal {
+        Terminal {
             term: Mutex::new(None),
             #[cfg(unix)]
             saved: None,
@@ -32,10 +34,10 @@ impl Console {
     }
 
     /// On a terminal, redirect stdout and stderr to `log` (appending) and keep the terminal
-    /// for the progress line; otherwise [`Console::plain`].
-    pub fn start(log: &Path) -> Console {
+    /// for the progress line; otherwise [`Terminal::plain`].
+    pub fn start(log: &Path) -> Terminal {
         if !std::io::stderr().is_terminal() {
-            return Console::plain();
+            return Terminal::plain();
         }
         #[cfg(unix)]
         {
@@ -45,7 +47,7 @@ impl Console {
                 .append(true)
                 .open(log)
             else {
-                return Console::plain();
+                return Terminal::plain();
             };
             let _ = std::io::stdout().flush();
             let _ = std::io::stderr().flush();
@@ -61,7 +63,7 @@ impl Console {
                             libc::close(fd);
                         }
                     }
-                    return Console::plain();
+                    return Terminal::plain();
                 }
                 if libc::dup2(logf.as_raw_fd(), 1) < 0 || libc::dup2(logf.as_raw_fd(), 2) < 0 {
                     libc::dup2(out, 1);
@@ -69,9 +71,9 @@ impl Console {
                     libc::close(out);
                     libc::close(err);
                     libc::close(term);
-                    return Console::plain();
+                    return Terminal::plain();
                 }
-                Console {
+                Terminal {
                     term: Mutex::new(Some(File::from_raw_fd(term))),
                     saved: Some((out, err)),
                     status_shown: Mutex::new(false),
@@ -81,17 +83,19 @@ impl Console {
         #[cfg(not(unix))]
         {
             let _ = log;
-            Console::plain()
+            Terminal::plain()
         }
     }
+}
 
+impl Console for Terminal {
     /// True when the progress line is drawn on a terminal.
-    pub fn is_terminal(&self) -> bool {
+    fn is_terminal(&self) -> bool {
         self.term.lock().map(|t| t.is_some()).unwrap_or(false)
     }
 
     /// A permanent line (on the terminal above the progress line, else on stderr).
-    pub fn line(&self, text: &str) {
+    fn line(&self, text: &str) {
         let mut g = match self.term.lock() {
             Ok(g) => g,
             Err(p) => p.into_inner(),
@@ -109,7 +113,7 @@ impl Console {
     }
 
     /// Replace the progress line (terminal only).
-    pub fn status(&self, text: &str) {
+    fn status(&self, text: &str) {
         let mut g = match self.term.lock() {
             Ok(g) => g,
             Err(p) => p.into_inner(),
@@ -124,7 +128,7 @@ impl Console {
     }
 
     /// Clear the progress line.
-    pub fn clear(&self) {
+    fn clear(&self) {
         let shown = self.status_shown.lock().map(|s| *s).unwrap_or(false);
         if shown {
             if let Ok(mut g) = self.term.lock() {
@@ -137,7 +141,7 @@ impl Console {
     }
 }
 
-impl Drop for Console {
+impl Drop for Terminal {
     fn drop(&mut self) {
         self.clear();
         #[cfg(unix)]
@@ -155,11 +159,7 @@ impl Drop for Console {
     }
 }
 
-/// `h:mm:ss`.
-pub fn hms(secs: f64) -> String {
-    if !secs.is_finite() || secs < 0.0 {
-        return "?".into();
-    }
-    let s = secs.round() as u64;
-    format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+/// The console of a sweep or paper run whose output may go to `log`.
+pub fn start(log: &Path) -> Box<dyn Console> {
+    Box::new(Terminal::start(log))
 }

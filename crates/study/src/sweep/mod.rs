@@ -1,7 +1,7 @@
 //! `sandslug sweep`: parametric sweeps over any case keys.
 //!
 //! A sweep file ([`file`]) holds a base case and axes; every point ([`points`]) is a normal run
-//! folder `DIR/points/<index>-<slug>/` made by `commands::execute`, and `DIR/sweep.csv` has one
+//! folder `DIR/points/<index>-<slug>/` made by [`crate::execute::execute_with`], and `DIR/sweep.csv` has one
 //! row per finished point ([`table`]). Sweeps resume ([`exec`]): a rerun skips finished points.
 //! With a `target.mass_ratio` axis, `DIR/fits.csv` holds the fit of Eq. 20 ([`fit`]) per group
 //! of the other axes; `DIR/figures/*.png` are the sweep's figures ([`figure`]).
@@ -15,6 +15,7 @@ pub mod points;
 pub mod table;
 
 use crate::config::InputError;
+use crate::interrupt::Interrupt;
 use anyhow::Result;
 use console::Console;
 use exec::{Options, Outcome};
@@ -152,7 +153,7 @@ pub fn run_sweep(
     sweep: Sweep,
     dir: &Path,
     opts: &Options,
-    console: &Console,
+    console: &dyn Console,
     name: &str,
     figures: bool,
 ) -> Result<Done> {
@@ -173,17 +174,42 @@ pub fn run_sweep(
     })
 }
 
-/// `sandslug sweep`.
-#[allow(clippy::too_many_arguments)]
-pub fn command(
-    path: &Path,
-    out: Option<PathBuf>,
-    sets: &[String],
-    jobs: Option<usize>,
-    threads: Option<usize>,
-    limit: Option<usize>,
-    dry_run: bool,
-) -> Result<()> {
+/// Makes the [`Console`] of a sweep or a paper figure run, given the log file its output may
+/// go to (`DIR/sweep.log`, `DIR/paper.log`).
+pub type StartConsole<'a> = &'a dyn Fn(&Path) -> Box<dyn Console>;
+
+/// `sandslug sweep`: what the command line gives a sweep.
+pub struct SweepCommand<'a> {
+    /// The sweep file.
+    pub path: &'a Path,
+    /// Output folder (default: out/<sweep name>).
+    pub out: Option<PathBuf>,
+    /// `--set` overrides of the base case.
+    pub sets: &'a [String],
+    /// Points run at once.
+    pub jobs: Option<usize>,
+    /// Worker threads in all.
+    pub threads: Option<usize>,
+    /// Run at most this many unfinished points.
+    pub limit: Option<usize>,
+    /// Validate and list the points; run nothing.
+    pub dry_run: bool,
+    /// Stops the sweep when raised.
+    pub interrupt: Interrupt,
+}
+
+/// `sandslug sweep`: validate the sweep, then list its points (dry run) or run them into the
+/// output folder with the console `start_console` makes.
+pub fn command(cmd: &SweepCommand, start_console: StartConsole) -> Result<()> {
+    let SweepCommand {
+        path,
+        sets,
+        jobs,
+        threads,
+        limit,
+        dry_run,
+        ..
+    } = *cmd;
     if jobs == Some(0) || threads == Some(0) {
         return Err(InputError::Set {
             arg: if jobs == Some(0) {
@@ -214,19 +240,19 @@ pub fn command(
         return Ok(());
     }
     drop(points);
-    let dir = out.unwrap_or_else(|| {
+    let dir = cmd.out.clone().unwrap_or_else(|| {
         PathBuf::from("out").join(
             path.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or("sweep".into()),
         )
     });
-    let opts = Options::new(jobs, threads, limit);
+    let opts = Options::new(jobs, threads, limit, cmd.interrupt.clone());
     std::fs::create_dir_all(&dir)
         .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", dir.display()))?;
-    let console = Console::start(&dir.join("sweep.log"));
+    let console = start_console(&dir.join("sweep.log"));
     let name = sweep.title.clone().unwrap_or_else(|| "sweep".into());
-    let done = run_sweep(sweep, &dir, &opts, &console, &name, true)?;
+    let done = run_sweep(sweep, &dir, &opts, console.as_ref(), &name, true)?;
     drop(console);
     let o = &done.outcome;
     println!(

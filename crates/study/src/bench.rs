@@ -9,7 +9,6 @@
 //! `--write-data` writes the identical initial state as a LAMMPS data file for
 //! `bench/lammps.sh`, which runs LAMMPS on it and prints the ratio.
 
-use crate::commands::set_threads;
 use crate::config::{parse_case, InputError};
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
@@ -19,7 +18,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// The benchmark cases.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BenchCase {
     /// W = 100 D, H = 1000 D, ρ̄ = 0.2, 20,000 steps.
     B1,
@@ -30,7 +29,8 @@ pub enum BenchCase {
 }
 
 impl BenchCase {
-    fn name(self) -> &'static str {
+    /// The name `--case` takes.
+    pub fn name(self) -> &'static str {
         match self {
             BenchCase::B1 => "b1",
             BenchCase::Dense => "dense",
@@ -38,7 +38,8 @@ impl BenchCase {
         }
     }
 
-    fn describe(self) -> &'static str {
+    /// What the case is.
+    pub fn describe(self) -> &'static str {
         match self {
             BenchCase::B1 => "W = 100 D, H = 1000 D, ρ̄ = 0.2, v0 = 500 m/s, seed 1, fixed target, frictionless side walls",
             BenchCase::Dense => "W = 100 D, H = 500 D, ρ̄ = 0.4, v0 = 500 m/s, seed 1, fixed target, frictionless side walls",
@@ -103,12 +104,10 @@ pub fn bench_case(which: BenchCase, steps: Option<u64>, sets: &[String]) -> Resu
 /// `sandslug bench`.
 pub fn bench(
     which: BenchCase,
-    threads: Option<usize>,
     steps: Option<u64>,
     sets: &[String],
     write_data: Option<PathBuf>,
 ) -> Result<()> {
-    set_threads(threads)?;
     let c = bench_case(which, steps, sets)?;
     let t0 = Instant::now();
     let pos = case::setup::generate_positions(&c).map_err(InputError::Case)?;

@@ -63,6 +63,11 @@ impl Sweep {
         out
     }
 
+    /// True for a sweep without points.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// Index of an axis by key.
     pub fn axis_index(&self, key: &str) -> Option<usize> {
         self.axes.iter().position(|a| a.key == key)
@@ -93,7 +98,7 @@ impl Sweep {
                 case,
                 base: self.base_dir.clone(),
             };
-            crate::commands::preflight(&loaded).map_err(|e| match e.downcast::<InputError>() {
+            crate::execute::preflight(&loaded).map_err(|e| match e.downcast::<InputError>() {
                 Ok(ie) => wrap(ie),
                 Err(other) => wrap(InputError::Set {
                     arg: "the point's case".into(),

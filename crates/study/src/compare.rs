@@ -1,8 +1,10 @@
 //! `sandslug compare`: DEM and both foam models on one case, side by side.
 
-use crate::commands::{execute_with, preflight, set_threads, RunOptions, RunOutput};
 use crate::config::{load_case, InputError, Loaded};
+use crate::driver::Observer;
+use crate::execute::{execute_with, preflight, RunOptions, RunOutput};
 use crate::figures::{self, Curve};
+use crate::interrupt::Interrupt;
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use case::spec::{Case, ModelKind};
@@ -81,14 +83,15 @@ fn table(c: &Case, runs: &[(ModelKind, RunOutput)]) -> (String, String) {
     (csv, txt)
 }
 
-/// `sandslug compare`.
+/// `sandslug compare`: the case run with each model into `out/<model>/`; the DEM run stops
+/// when `interrupt` is raised and reports its progress to `observer`.
 pub fn compare(
     path: &Path,
     out: Option<PathBuf>,
     sets: &[String],
-    threads: Option<usize>,
+    interrupt: &Interrupt,
+    observer: &mut dyn Observer,
 ) -> Result<()> {
-    set_threads(threads)?;
     let loaded = load_case(path, sets)?;
     let out = out.unwrap_or_else(|| {
         PathBuf::from("out").join(format!(
@@ -109,12 +112,13 @@ pub fn compare(
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
     let opts = RunOptions {
         foam_overlay: false,
-        ..RunOptions::default()
+        resume: false,
+        interrupt: interrupt.clone(),
     };
     let mut runs = vec![];
     for (m, l) in &variants {
         println!("== {} ==", m.name());
-        let r = execute_with(l, &out.join(m.name()), &opts)?;
+        let r = execute_with(l, &out.join(m.name()), &opts, observer)?;
         runs.push((*m, r));
     }
     let c = &variants[0].1.case;
