@@ -1,7 +1,7 @@
 //! The fuzz corpora (`fuzz/corpus/`, see fuzz/README.md) replayed in normal CI, without a
 //! fuzzer: every file goes through the same calls as the fuzz targets `lammps_data`, `csv_xy`
 //! and `case_toml` (the last through `toml::from_str::<CaseFile>` + `CaseFile::validate`, the
-//! CLI's path less the `--set` overrides, which crates/cli/tests/fuzz_corpus.rs replays). No
+//! CLI's path less the `--set` overrides, which crates/study/tests/fuzz_corpus.rs replays). No
 //! call may panic; a few known-bad inputs must give their documented error.
 
 mod fuzz_replay;

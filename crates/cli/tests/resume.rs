@@ -2,6 +2,7 @@
 //! its checkpoint to the same outputs; damaged or mismatched checkpoints are refused; thread
 //! counts do not change results; the guards stop unstable runs with a message.
 
+use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -75,11 +76,13 @@ fn kill_after_checkpoint(case: &Path, out: &Path, signal: &str) {
         .unwrap();
     let ckpt = out.join("checkpoint.bin");
     let start = Instant::now();
-    // Wait for the second checkpoint so the kill lands part-way.
+    // Wait for the second checkpoint so the kill lands part-way. Each checkpoint is a new file
+    // renamed over the last one: a new inode (the old file still exists when it is made), and
+    // usually a new modification time.
     let mut seen = None;
     loop {
         if let Ok(m) = std::fs::metadata(&ckpt) {
-            let t = m.modified().unwrap();
+            let t = (m.ino(), m.modified().unwrap());
             match seen {
                 None => seen = Some(t),
                 Some(s) if s != t => break,

@@ -314,15 +314,84 @@ fn a_damaged_checkpoint_of_an_interrupted_point_is_redone_afresh() {
     );
 }
 
+/// A short point (333 steps), then a longer one (about 3000 discs for 2500 steps).
+const TWO_POINTS: &str = "mode = \"zip\"\n[case.column]\nnormalised_velocity = 0.304\nwidth = 30\n[case.side_walls]\nfriction = 0.0\n[case.run]\noutput_interval_t_bar = 5\ncheckpoint_every_t_bar = 1\n[axes]\n\"column.height\" = [30, 400]\n\"run.end_t_bar\" = [20, 150]\n";
+
+/// The step of the `(step N)` in a resume message.
+fn resumed_step(stdout: &str) -> u64 {
+    stdout
+        .split("resuming from ")
+        .nth(1)
+        .and_then(|r| r.split("(step ").nth(1))
+        .and_then(|r| r.split(')').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no resume message in {stdout}"))
+}
+
+/// `sweep.csv` of the uninterrupted sweep.
+fn reference_table(f: &Path, tmp: &Path) -> String {
+    let full = tmp.join("full");
+    assert_eq!(counts(&sweep(f, &full, &["--threads", "1"])), (2, 0));
+    std::fs::read_to_string(full.join("sweep.csv")).unwrap()
+}
+
 #[test]
 fn an_interrupted_sweep_stops_with_130_and_resumes_to_the_same_table() {
     let tmp = tempfile::tempdir().unwrap();
-    // A short point, then a longer one (about 3000 discs for 2500 steps) that is interrupted.
-    let f = write(
-        tmp.path(),
-        "int.toml",
-        "[case.column]\nnormalised_velocity = 0.304\nwidth = 30\n[case.side_walls]\nfriction = 0.0\n[case.run]\nend_t_bar = 150\noutput_interval_t_bar = 5\n[axes]\n\"column.height\" = [30, 400]\n",
+    let f = write(tmp.path(), "int.toml", TWO_POINTS);
+    let out = tmp.path().join("o");
+    // The interrupt SIGINT raises, raised by the long point at step 1000 (the short one ends
+    // at step 333).
+    let o = bin()
+        .arg("sweep")
+        .arg(&f)
+        .arg("--out")
+        .arg(&out)
+        .args(["--threads", "1"])
+        .env("SANDSLUG_INTERRUPT_AT_STEP", "1000")
+        .output()
+        .unwrap();
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("sweep interrupted: 1 of 2 points finished"),
+        "{err}"
     );
+    assert!(err.contains("interrupted; its checkpoint is kept"), "{err}");
+    assert!(out
+        .join("points/000-height=30_end_t_bar=20/summary.json")
+        .exists());
+    let partial = out.join("points/.partial-001-height=400_end_t_bar=150");
+    assert!(partial.join("checkpoint.bin").exists());
+    assert!(!partial.join("summary.json").exists());
+    assert_eq!(
+        std::fs::read_to_string(out.join("sweep.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        2
+    );
+    // Only the interrupted point runs, from its checkpoint: at the first chunk boundary (an
+    // output interval, 83 steps) at or after step 1000.
+    let o = sweep(&f, &out, &["--threads", "1"]);
+    assert_eq!(counts(&o), (1, 1));
+    let step = resumed_step(&text(&o).0);
+    assert!((1000..1083).contains(&step), "resumed from step {step}");
+    assert!(!partial.exists());
+    assert_eq!(
+        std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
+        reference_table(&f, tmp.path())
+    );
+}
+
+/// A real SIGINT, sent once the long point has written a checkpoint. Either it lands while the
+/// point runs (130, the point continues from its checkpoint) or, on a machine fast enough to
+/// finish the point first, after the last point has finished (0, nothing to resume); both end
+/// with the table of the uninterrupted sweep.
+#[test]
+fn sigint_during_a_sweep_keeps_the_checkpoint_of_the_running_point() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = write(tmp.path(), "int.toml", TWO_POINTS);
     let out = tmp.path().join("o");
     let child = bin()
         .arg("sweep")
@@ -330,36 +399,46 @@ fn an_interrupted_sweep_stops_with_130_and_resumes_to_the_same_table() {
         .arg("--out")
         .arg(&out)
         .args(["--threads", "1"])
-        .stdout(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    let partial = out.join("points/.partial-001-height=400");
-    let t0 = std::time::Instant::now();
-    while !partial.exists() && t0.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(20));
+    let partial = out.join("points/.partial-001-height=400_end_t_bar=150");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while !partial.join("checkpoint.bin").exists()
+        && !out.join("points/001-height=400_end_t_bar=150").exists()
+    {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no checkpoint appeared"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(2));
     }
-    std::thread::sleep(std::time::Duration::from_millis(300));
     let _ = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status();
     let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    let full = tmp.path().join("full");
-    assert_eq!(counts(&sweep(&f, &full, &["--threads", "1"])), (2, 0));
-    if o.status.code() == Some(130) {
-        assert!(err.contains("interrupted"), "{err}");
-        assert!(partial.join("checkpoint.bin").exists());
-        // Only the interrupted point runs, from its checkpoint.
-        assert_eq!(counts(&sweep(&f, &out, &["--threads", "1"])), (1, 1));
-    } else {
-        // The machine was fast enough to finish first: nothing to resume.
-        assert!(o.status.success(), "{err}");
-        eprintln!("the sweep finished before the interrupt");
+    let (stdout, err) = text(&o);
+    match o.status.code() {
+        Some(130) => {
+            eprintln!("the SIGINT landed while the point ran");
+            assert!(
+                err.contains("sweep interrupted: 1 of 2 points finished"),
+                "{err}"
+            );
+            assert!(partial.join("checkpoint.bin").exists());
+            assert_eq!(counts(&sweep(&f, &out, &["--threads", "1"])), (1, 1));
+        }
+        Some(0) => {
+            eprintln!("the point finished before the SIGINT");
+            assert!(stdout.contains("sweep done: ran 2 points"), "{stdout}{err}");
+            assert!(!partial.exists());
+        }
+        other => panic!("exit status {other:?}: {err}"),
     }
     assert_eq!(
         std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
-        std::fs::read_to_string(full.join("sweep.csv")).unwrap()
+        reference_table(&f, tmp.path())
     );
 }
 

@@ -1,5 +1,5 @@
 //! What the two replays of the fuzz corpora share: this file is a module of
-//! crates/case/tests/fuzz_corpus.rs and, through `#[path]`, of crates/cli/tests/fuzz_corpus.rs.
+//! crates/case/tests/fuzz_corpus.rs and, through `#[path]`, of crates/study/tests/fuzz_corpus.rs.
 //! The files of a corpus, a replay that names every input that panicked, and the split of a
 //! `case_toml` input into its TOML text and its `--set` arguments, as in fuzz/src/lib.rs.
 

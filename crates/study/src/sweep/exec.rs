@@ -12,20 +12,19 @@
 //!   `threads/jobs` threads. Runs are deterministic for any thread count, so the results do
 //!   not depend on `jobs`.
 
-use super::console::{hms, Console};
+use super::console::Console;
 use super::file::Sweep;
-use super::points::{point_label, Point};
+use super::points::Point;
+use super::schedule::{Batch, Ran};
 use super::table::{sweep_csv, timings_csv, Ordered, TableRow};
 use crate::driver::Quiet;
 use crate::execute::{execute_with, RunOptions};
 use crate::interrupt::Interrupt;
 use crate::output::write_atomic;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use case::Case;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// How to run.
 #[derive(Clone, Debug)]
@@ -111,7 +110,9 @@ pub fn finished(dir: &Path, p: &Point) -> Option<Ordered> {
     Ordered::parse(&summary).ok()
 }
 
-fn run_point(dir: &Path, p: &Point, interrupt: &Interrupt) -> Result<Ordered> {
+/// Run one point into `DIR/points/.partial-<name>` (continuing from its checkpoint when it has
+/// one) and rename it into place.
+pub(super) fn run_point(dir: &Path, p: &Point, interrupt: &Interrupt) -> Result<Ordered> {
     let pd = points_dir(dir);
     let final_dir = pd.join(&p.dir_name);
     let partial = pd.join(format!(".partial-{}", p.dir_name));
@@ -160,15 +161,6 @@ fn run_point(dir: &Path, p: &Point, interrupt: &Interrupt) -> Result<Ordered> {
     let text = std::fs::read_to_string(final_dir.join("summary.json"))
         .with_context(|| format!("{} has no summary.json", final_dir.display()))?;
     Ordered::parse(&text).with_context(|| format!("{}/summary.json", final_dir.display()))
-}
-
-struct State {
-    results: Vec<Option<Ordered>>,
-    ran_now: Vec<bool>,
-    failed: Vec<(usize, String)>,
-    running: usize,
-    done_now: usize,
-    done_cost: f64,
 }
 
 /// Write `sweep.csv` and `timings.csv` for the finished points.
@@ -234,7 +226,9 @@ pub fn plan_csv(sweep: &Sweep, points: &[Point]) -> String {
     s
 }
 
-/// Run the unfinished points of `sweep` into `dir` (created if needed).
+/// Run the unfinished points of `sweep` into `dir` (created if needed). An interrupt that
+/// leaves a point unfinished is an [`Interrupted`](crate::Interrupted) error; one that comes
+/// after the last point had finished is not (nothing was left to stop).
 pub fn run(
     sweep: &Sweep,
     points: &[Point],
@@ -248,7 +242,7 @@ pub fn run(
     std::fs::create_dir_all(&pd)
         .with_context(|| format!("cannot create the output folder {}", pd.display()))?;
     write_atomic(&dir.join("points.csv"), plan_csv(sweep, points).as_bytes())?;
-    let mut results: Vec<Option<Ordered>> = points.iter().map(|p| finished(dir, p)).collect();
+    let results: Vec<Option<Ordered>> = points.iter().map(|p| finished(dir, p)).collect();
     let reused = results.iter().filter(|r| r.is_some()).count();
     let mut todo: Vec<usize> = (0..points.len())
         .filter(|&k| results[k].is_none())
@@ -261,164 +255,27 @@ pub fn run(
         }
         _ => 0,
     };
-    let total_cost: f64 = todo.iter().map(|&k| points[k].cost).sum();
-    console.line(&format!(
-        "{name}: {} points, {reused} finished before, {} to run{} ({} job{}, {} thread{} each)",
+    console.line(&start_line(
+        name,
         points.len(),
+        reused,
         todo.len(),
-        if deferred > 0 {
-            format!(", {deferred} left for later (--limit)")
-        } else {
-            String::new()
-        },
-        opts.jobs,
-        if opts.jobs == 1 { "" } else { "s" },
-        (opts.threads / opts.jobs).max(1),
-        if (opts.threads / opts.jobs).max(1) == 1 {
-            ""
-        } else {
-            "s"
-        },
+        deferred,
+        opts,
     ));
-    let ran_now = vec![false; points.len()];
-    write_tables(dir, sweep, points, &results, &ran_now)?;
-    let state = Mutex::new(State {
-        results: std::mem::take(&mut results),
-        ran_now,
-        failed: vec![],
-        running: 0,
-        done_now: 0,
-        done_cost: 0.0,
-    });
-    let next = AtomicUsize::new(0);
-    let finished_flag = AtomicBool::new(false);
-    // On an interrupt, running DEM points write their checkpoint and stop; no new point starts.
-    let interrupt = &opts.interrupt;
-    interrupt.arm();
-    let stopped = AtomicBool::new(false);
-    let per_job = (opts.threads / opts.jobs).max(1);
-    let jobs = opts.jobs.min(todo.len()).max(1);
-    let n_todo = todo.len();
-    let status = |st: &State| {
-        let el = start.elapsed().as_secs_f64();
-        let eta = if st.done_cost > 0.0 {
-            hms(el * (total_cost - st.done_cost).max(0.0) / st.done_cost)
-        } else {
-            "?".into()
-        };
-        let done_all = st.results.iter().filter(|r| r.is_some()).count();
-        format!(
-            "{name}: {done_all}/{} points done, {} running, {} failed | elapsed {} | ETA {eta}",
-            points.len(),
-            st.running,
-            st.failed.len(),
-            hms(el)
-        )
+    write_tables(dir, sweep, points, &results, &vec![false; points.len()])?;
+    let batch = Batch {
+        sweep,
+        points,
+        dir,
+        opts,
+        console,
+        name,
+        todo,
+        start,
     };
-    let table_err: Mutex<Option<anyhow::Error>> = Mutex::new(None);
-    std::thread::scope(|s| {
-        if console.is_terminal() && n_todo > 0 {
-            s.spawn(|| {
-                while !finished_flag.load(Ordering::Relaxed) {
-                    if let Ok(st) = state.lock() {
-                        console.status(&status(&st));
-                    }
-                    std::thread::sleep(Duration::from_millis(500));
-                }
-            });
-        }
-        let mut handles = vec![];
-        for _ in 0..jobs {
-            handles.push(s.spawn(|| -> Result<()> {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(per_job)
-                    .build()
-                    .context("cannot set up a thread pool")?;
-                loop {
-                    if stopped.load(Ordering::SeqCst) || interrupt.raised() {
-                        stopped.store(true, Ordering::SeqCst);
-                        return Ok(());
-                    }
-                    let k = next.fetch_add(1, Ordering::SeqCst);
-                    if k >= todo.len() {
-                        return Ok(());
-                    }
-                    let idx = todo[k];
-                    let p = &points[idx];
-                    if let Ok(mut st) = state.lock() {
-                        st.running += 1;
-                    }
-                    let t0 = Instant::now();
-                    let res = pool.install(|| run_point(dir, p, interrupt));
-                    let secs = t0.elapsed().as_secs_f64();
-                    let mut st = match state.lock() {
-                        Ok(g) => g,
-                        Err(e) => e.into_inner(),
-                    };
-                    st.running -= 1;
-                    st.done_now += 1;
-                    st.done_cost += p.cost;
-                    let label = point_label(&sweep.axes, &p.values);
-                    match res {
-                        Ok(sum) => {
-                            st.results[idx] = Some(sum);
-                            st.ran_now[idx] = true;
-                            if !console.is_terminal() {
-                                console.line(&format!(
-                                    "{name}: [{}/{}] point {} ({label}) done in {secs:.1} s",
-                                    st.done_now, n_todo, p.dir_name
-                                ));
-                            }
-                        }
-                        Err(e) if e.downcast_ref::<crate::Interrupted>().is_some() => {
-                            stopped.store(true, Ordering::SeqCst);
-                            console.line(&format!(
-                                "{name}: point {} ({label}) interrupted; its checkpoint is kept",
-                                p.dir_name
-                            ));
-                        }
-                        Err(e) => {
-                            let msg = format!("{e:#}");
-                            console.line(&format!(
-                                "{name}: point {} ({label}) failed: {msg}",
-                                p.dir_name
-                            ));
-                            st.failed.push((idx, msg));
-                        }
-                    }
-                    if let Err(e) = write_tables(dir, sweep, points, &st.results, &st.ran_now) {
-                        if let Ok(mut te) = table_err.lock() {
-                            te.get_or_insert(e);
-                        }
-                    }
-                }
-            }));
-        }
-        let mut first_err = None;
-        for h in handles {
-            match h.join() {
-                Ok(Ok(())) => {}
-                Ok(Err(e)) => {
-                    first_err.get_or_insert(e);
-                }
-                Err(_) => {
-                    first_err.get_or_insert(anyhow!("a sweep worker panicked"));
-                }
-            }
-        }
-        finished_flag.store(true, Ordering::Relaxed);
-        if let Some(e) = first_err {
-            if let Ok(mut te) = table_err.lock() {
-                te.get_or_insert(e);
-            }
-        }
-    });
-    console.clear();
-    if let Some(e) = table_err.into_inner().ok().flatten() {
-        return Err(e);
-    }
-    let st = state.into_inner().unwrap_or_else(|e| e.into_inner());
-    if stopped.load(Ordering::SeqCst) {
+    let Ran { state: st, stopped } = batch.run(results)?;
+    if stopped {
         let done = st.results.iter().filter(|r| r.is_some()).count();
         return Err(crate::Interrupted {
             message: format!(
@@ -438,4 +295,27 @@ pub fn run(
         deferred,
         seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+/// The first line of a sweep: its points, how many are finished, to run and left for later.
+fn start_line(
+    name: &str,
+    n: usize,
+    reused: usize,
+    todo: usize,
+    deferred: usize,
+    opts: &Options,
+) -> String {
+    let per_job = (opts.threads / opts.jobs).max(1);
+    format!(
+        "{name}: {n} points, {reused} finished before, {todo} to run{} ({} job{}, {per_job} thread{} each)",
+        if deferred > 0 {
+            format!(", {deferred} left for later (--limit)")
+        } else {
+            String::new()
+        },
+        opts.jobs,
+        if opts.jobs == 1 { "" } else { "s" },
+        if per_job == 1 { "" } else { "s" },
+    )
 }

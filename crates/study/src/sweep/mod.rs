@@ -12,6 +12,7 @@ pub mod figure;
 pub mod file;
 pub mod fit;
 pub mod points;
+mod schedule;
 pub mod table;
 
 use crate::config::InputError;
@@ -148,7 +149,8 @@ impl Done {
 }
 
 /// Validate every point, run the unfinished ones, write the tables, the fits and (when
-/// `figures`) the sweep's figures.
+/// `figures`) the sweep's figures. An interrupt raised after the last point had finished
+/// leaves all of it done and is said on the console.
 pub fn run_sweep(
     sweep: Sweep,
     dir: &Path,
@@ -165,6 +167,11 @@ pub fn run_sweep(
     }
     if figures {
         figure::write_figures(&sweep, &points, &outcome.results, dir)?;
+    }
+    if opts.interrupt.raised() {
+        console.line(&format!(
+            "{name}: interrupted after the last point had finished: nothing was left to do"
+        ));
     }
     Ok(Done {
         sweep,
