@@ -19,7 +19,7 @@ fn energy_that_grows_stops_the_run_at_the_next_output_row() {
     // Whole rows pass the guard while the energy only falls.
     assert!(!run.advance(200).unwrap());
     let step = run.world.step;
-    let p = &mut run.world.particles_mut();
+    let p = run.world.particles_mut();
     for k in 0..p.n_local {
         p.vx[k] *= 2.0;
         p.vy[k] *= 2.0;

@@ -104,7 +104,7 @@ fn a_shock_painted_on_a_column_is_recovered_through_strip_profile() {
     let mut w = build_world(&c, &pos).unwrap();
     let d = c.diameter;
     for (l, x0) in [(1.0, 37.3), (3.0, 50.0), (6.0, 61.1)] {
-        let p = &mut w.particles_mut();
+        let p = w.particles_mut();
         for i in 0..p.n_local {
             p.vy[i] = c.v0 * tanh_shock(p.y[i] / d, x0, l);
         }

@@ -107,8 +107,8 @@ fn main() {
             let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {
-                integrate::kick_drift(kernel, &mut w.particles_mut(), n, &cuts, 1e-12, 1e-12, 1e-12, fr);
-                integrate::kick(&mut w.particles_mut(), n, &cuts, 1e-12, 1e-12);
+                integrate::kick_drift(kernel, w.particles_mut(), n, &cuts, 1e-12, 1e-12, 1e-12, fr);
+                integrate::kick(w.particles_mut(), n, &cuts, 1e-12, 1e-12);
             }
             times.push(t.elapsed().as_secs_f64() / (reps * n) as f64 * 1e9);
         }
