@@ -13,6 +13,7 @@ pub mod profile;
 pub mod run;
 pub mod series;
 pub mod setup;
+pub mod shock;
 pub mod spec;
 
 pub use error::CaseError;

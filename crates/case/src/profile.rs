@@ -1,4 +1,5 @@
-//! Strip velocity profiles ⟨v2⟩(x2) and the shock width (spec §5, paper §3.3).
+//! Strip velocity profiles ⟨v2⟩(x2) and the width of one profile's shock (docs/physics.md §5.3,
+//! paper §3.3). The steady shock width of a run is estimated by [`crate::shock`].
 
 use dem::World;
 
@@ -54,9 +55,15 @@ pub fn strip_profile(w: &World, v0: f64, t_bar: f64) -> Profile {
     Profile { t_bar, strips }
 }
 
-/// Shock width w/D of a profile: the distance between the positions where ⟨v2⟩/v0 crosses −0.85
-/// and −0.15, scanning down from the undisturbed sand at the top (linear interpolation between
-/// strip mid-points). `None` when the profile has no complete shock.
+/// Shock width w/D of one instantaneous profile: the distance between the positions where
+/// ⟨v2⟩/v0 crosses −0.85 and −0.15, each the first crossing scanning down from the undisturbed
+/// sand at the top (linear interpolation between strip mid-points). `None` when the profile has
+/// no complete shock.
+///
+/// With a few discs per strip this is biased: one disc rebounding ahead of the shock lifts its
+/// strip above −0.85 and moves the crossing up to it. The steady width of a run comes from
+/// [`crate::shock::steady_shock_width`] instead; this one serves as a reading of single
+/// profiles and as the reference the estimator's tests compare with.
 pub fn shock_width(strips: &[Strip]) -> Option<f64> {
     let hi = crossing(strips, -0.85)?;
     let lo = crossing(strips, -0.15)?;

@@ -7,7 +7,7 @@
 //! M̄ = 1, is steady too); at the latest at the end time. See [`SteadyDetector`].
 
 use crate::error::CaseError;
-use crate::profile::{shock_width, strip_profile, Profile};
+use crate::profile::{strip_profile, Profile};
 use crate::series::{mean_p_bar, steady_momentum, Row};
 use crate::setup::build_world;
 use crate::spec::{Case, Height, ModelKind, TargetSpec};
@@ -470,13 +470,7 @@ pub fn summarise(c: &Case, rows: &[Row], profiles: &[Profile], info: &RunInfo) -
             ib_ss = Some(iss / i0 + ir - 1.0);
         }
     }
-    let [a, b] = c.file.run.steady_window_t_bar;
-    let widths: Vec<f64> = profiles
-        .iter()
-        .filter(|p| p.t_bar >= a && p.t_bar <= b)
-        .filter_map(|p| shock_width(&p.strips))
-        .collect();
-    let shock = (!widths.is_empty()).then(|| widths.iter().sum::<f64>() / widths.len() as f64);
+    let shock = crate::shock::steady_shock_width(profiles, c.file.run.steady_window_t_bar);
     let ms = c.areal_mass();
     let mt = match c.target {
         TargetSpec::Fixed => None,
@@ -511,7 +505,8 @@ pub fn summarise(c: &Case, rows: &[Row], profiles: &[Profile], info: &RunInfo) -
         t_hat_ss,
         IR_ss_over_I0: ir_ss,
         Ib_ss_over_I0: ib_ss,
-        shock_width_over_D: shock,
+        shock_width_over_D: shock.as_ref().map(|s| s.w_over_d),
+        shock_width_se_over_D: shock.and_then(|s| s.se_over_d),
         target_final_velocity_over_v0: last.map_or(0.0, |r| r.target_velocity) / c.v0,
         mass_ratio: match (mt, ms) {
             (Some(mt), Some(ms)) => Some(mt / ms),
@@ -571,8 +566,11 @@ pub struct Summary {
     pub IR_ss_over_I0: Option<f64>,
     /// Ī_b^ss = Ī_t^ss + Ī_R^ss − 1: bounced-back sand.
     pub Ib_ss_over_I0: Option<f64>,
-    /// Steady shock width w/D (mean over the profiles in the steady window; DEM only).
+    /// Steady shock width w/D: the −0.85 to −0.15 distance of the profiles of the steady window
+    /// averaged in the frame of the front ([`crate::shock`]; DEM only).
     pub shock_width_over_D: Option<f64>,
+    /// Standard error of `shock_width_over_D` from block averages over the window.
+    pub shock_width_se_over_D: Option<f64>,
     /// Final target velocity along the sand's motion over v0.
     pub target_final_velocity_over_v0: f64,
     /// M̄ = M_t/M_s.

@@ -196,7 +196,8 @@ pub struct RunFile {
     pub output_interval_t_bar: f64,
     /// Window [a, b] of t̄ over which p̄_ss is averaged.
     pub steady_window_t_bar: [f64; 2],
-    /// Times t̄ of the strip velocity profiles (empty: 10 evenly spaced).
+    /// Times t̄ of the strip velocity profiles (empty: every few t̄ across the steady window and
+    /// four before it, see [`default_profile_times`]).
     pub profile_times_t_bar: Vec<f64>,
     /// Neighbour skin in D (pairs of quiet discs: the compacted sand).
     pub skin: f64,
@@ -383,6 +384,52 @@ pub struct Case {
     pub snapshot_times: Vec<f64>,
     /// The model to run.
     pub model: ModelKind,
+}
+
+/// Profiles in the steady window by default: at most this many intervals across it…
+pub const WINDOW_PROFILE_INTERVALS: usize = 60;
+/// …and no closer than this in t̄: in 5 t̄ the incoming sand moves 5 D relative to the target
+/// and the front a further ~1.5 D, so the discs of a shock a few D wide are renewed between
+/// profiles and their widths are close to independent (docs/physics.md §5.3).
+pub const MIN_PROFILE_SPACING_T_BAR: f64 = 5.0;
+/// Profiles before the steady window by default (for the figure of the shock's development).
+pub const PRE_WINDOW_PROFILES: usize = 4;
+
+/// The profile times t̄ when `run.profile_times_t_bar` is empty, for a run ending at
+/// `end_t_bar` with steady window `window` = [a, b]: [`PRE_WINDOW_PROFILES`] times k·a/5
+/// before the window (k = 1…4), then a + j·(b' − a)/m, j = 0…m, across the window cut at the
+/// end (b' = min(b, end)), with m = [`WINDOW_PROFILE_INTERVALS`] or fewer so that the
+/// spacing is at least [`MIN_PROFILE_SPACING_T_BAR`] (m ≥ 1). A run that ends before its
+/// window starts takes 10 evenly spaced times, k/10 of the end. Times are rounded to ten
+/// significant digits, except the window's end and the run's end, which are kept exactly.
+pub fn default_profile_times(end_t_bar: f64, window: [f64; 2]) -> Vec<f64> {
+    let round = |t: f64| format!("{t:.9e}").parse::<f64>().unwrap_or(t);
+    let (a, b) = (window[0], window[1].min(end_t_bar));
+    if a.is_nan() || b.is_nan() || a >= b {
+        // k/10 of the end (the last one exactly the end).
+        return (1..=10)
+            .map(|k| {
+                if k == 10 {
+                    end_t_bar
+                } else {
+                    round(end_t_bar * k as f64 / 10.0)
+                }
+            })
+            .collect();
+    }
+    let pre = (1..=PRE_WINDOW_PROFILES)
+        .map(|k| round(a * k as f64 / (PRE_WINDOW_PROFILES + 1) as f64))
+        .filter(|&t| t > 0.0);
+    let m =
+        (((b - a) / MIN_PROFILE_SPACING_T_BAR).floor() as usize).clamp(1, WINDOW_PROFILE_INTERVALS);
+    let inside = (0..=m).map(|j| {
+        if j == m {
+            b
+        } else {
+            round(a + (b - a) * j as f64 / m as f64)
+        }
+    });
+    pre.chain(inside).collect()
 }
 
 fn bad(name: &'static str, value: f64, allowed: &str) -> CaseError {
@@ -650,17 +697,7 @@ impl CaseFile {
             profile_t_bar.push(tp);
         }
         if profile_t_bar.is_empty() {
-            // k/10 of the end (the last one exactly the end).
-            profile_t_bar = (1..=10)
-                .map(|k| {
-                    let tb = end_t_bar * k as f64 / 10.0;
-                    if k == 10 {
-                        end_t_bar
-                    } else {
-                        format!("{tb:.9e}").parse::<f64>().unwrap_or(tb)
-                    }
-                })
-                .collect();
+            profile_t_bar = default_profile_times(end_t_bar, r.steady_window_t_bar);
         }
         let profile_times: Vec<f64> = profile_t_bar.iter().map(|t| t * t_unit).collect();
         // Kept in t̄ as given (sorted, repeats dropped), so case.toml records them unchanged.

@@ -137,7 +137,8 @@ fn profiles_without_a_complete_shock_have_no_width() {
 }
 
 /// Steady shock width w/D of problem A at quick scale (W = 30 D, frictionless walls, t̄ ≤ 200,
-/// mean over the 11 profiles in 100 ≤ t̄ ≤ 200) with restitution `e` for every contact.
+/// the 11 profiles in 100 ≤ t̄ ≤ 200 averaged in the front's frame) with restitution `e` for
+/// every contact.
 fn steady_shock_width(e: f64) -> f64 {
     let mut f = CaseFile::default();
     f.column.relative_density = 0.2;
@@ -157,8 +158,9 @@ fn steady_shock_width(e: f64) -> f64 {
     let s = r.summary(0.0);
     let w = s.shock_width_over_D.unwrap();
     eprintln!(
-        "problem A, e = {e}, W = 30 D, {} discs: steady w = {w:.2} D, p̄_ss(100–200) = {:.3}",
+        "problem A, e = {e}, W = 30 D, {} discs: steady w = {w:.2} ± {:.2} D, p̄_ss(100–200) = {:.3}",
         s.n_particles,
+        s.shock_width_se_over_D.unwrap(),
         s.p_bar_ss.unwrap()
     );
     w
@@ -167,8 +169,9 @@ fn steady_shock_width(e: f64) -> f64 {
 #[test]
 fn the_steady_shock_narrows_as_the_collisions_become_more_plastic() {
     // P4 (Figs. 7, 8a): w falls with e, to about 1 D for e ≤ 0.5, and is at most about 10 D.
-    // Measured at this scale: 1.96 D for e = 0.5, 3.82 D for e = 0.99 (single profiles scatter
-    // by about ±1 D and ±2 D; the means of 11 by a third of that). e = 0.99 at v̄0 = 0.304 also
+    // Measured at this scale, the 11 profiles averaged in the front's frame: 1.63 ± 0.16 D for
+    // e = 0.5, 4.45 ± 0.45 D for e = 0.99 (the mean of the single-profile widths, reported
+    // before, gave 1.96 D and 3.82 D). e = 0.99 at v̄0 = 0.304 also
     // checks that the run's overlap guard leaves room for the 0.42 D its disc pairs reach.
     let (plastic, elastic) = (steady_shock_width(0.5), steady_shock_width(0.99));
     assert!(plastic > 0.5 && plastic < 3.0, "e = 0.5: w = {plastic} D");
@@ -177,4 +180,40 @@ fn the_steady_shock_narrows_as_the_collisions_become_more_plastic() {
         "e = 0.99: w = {elastic} D, e = 0.5: {plastic} D"
     );
     assert!(elastic < 10.0, "e = 0.99: w = {elastic} D");
+}
+
+#[test]
+fn default_profile_times_cover_the_steady_window_every_few_t_bar() {
+    use case::spec::default_profile_times;
+    // The demo: four before the window, then every 5 t̄ from 300 to 600 (60 intervals).
+    let t = default_profile_times(600.0, [300.0, 600.0]);
+    assert_eq!(&t[..5], &[60.0, 120.0, 180.0, 240.0, 300.0]);
+    assert_eq!(t.len(), 4 + 61);
+    assert!(t[4..].windows(2).all(|p| (p[1] - p[0] - 5.0).abs() < 1e-9));
+    assert_eq!(*t.last().unwrap(), 600.0);
+    // The paper's window 2000–4000: 60 intervals of 33.3 t̄, the end exactly.
+    let t = default_profile_times(4000.0, [2000.0, 4000.0]);
+    assert_eq!(t.len(), 65);
+    assert!((t[5] - 2033.333333).abs() < 1e-5, "{}", t[5]);
+    assert_eq!(*t.last().unwrap(), 4000.0);
+    // A window cut by the end of the run, and a short one: never closer than 5 t̄.
+    let t = default_profile_times(450.0, [300.0, 600.0]);
+    assert_eq!(t.len(), 4 + 31);
+    assert_eq!(*t.last().unwrap(), 450.0);
+    assert_eq!(
+        &default_profile_times(200.0, [100.0, 112.0])[4..],
+        &[100.0, 106.0, 112.0]
+    );
+    // A window from t̄ = 0 has nothing before it.
+    assert_eq!(default_profile_times(100.0, [0.0, 100.0])[0], 0.0);
+    // A run that ends before its window: k/10 of the end, as before.
+    let t = default_profile_times(150.0, [2000.0, 4000.0]);
+    assert_eq!(t, (1..=10).map(|k| 15.0 * k as f64).collect::<Vec<_>>());
+    // And through validation: an empty `profile_times_t_bar` is resolved to them.
+    let mut f = CaseFile::default();
+    f.run.end_t_bar = 600.0;
+    f.run.steady_window_t_bar = [300.0, 600.0];
+    let c = f.validate().unwrap();
+    assert_eq!(c.profile_times.len(), 65);
+    assert_eq!(c.file.run.profile_times_t_bar[4], 300.0);
 }

@@ -440,7 +440,10 @@ fn print_summary(case: &Case, s: &case::Summary) {
         );
     }
     if let Some(w) = s.shock_width_over_D {
-        println!("steady shock width w = {w:.2} D");
+        match s.shock_width_se_over_D {
+            Some(se) => println!("steady shock width w = {w:.2} ± {se:.2} D"),
+            None => println!("steady shock width w = {w:.2} D"),
+        }
     }
     if let Some(d) = s.max_overlap_over_D {
         println!("largest contact overlap δ/D = {d:.3}");

@@ -128,8 +128,11 @@ pub fn summary_rows(c: &Case, s: &Summary) -> Vec<SummaryRow> {
     }
     rows.push(row(
         "w/D",
-        "steady shock width (−0.85 to −0.15 crossings of ⟨v₂⟩/v₀)",
-        opt(s.shock_width_over_D, 2),
+        "steady shock width (−0.85 to −0.15 crossings of ⟨v₂⟩/v₀ averaged in the front's frame, ± standard error)",
+        match (s.shock_width_over_D, s.shock_width_se_over_D) {
+            (Some(w), Some(se)) => format!("{} ± {}", num(w, 2), num(se, 2)),
+            (w, _) => opt(w, 2),
+        },
         "–",
     ));
     if s.max_overlap_over_D.is_some() {
