@@ -4,14 +4,16 @@
 //! * `pressure.png`: p̄ vs t̄ (Fig. 5b), with Eq. (15) for a fixed target and the foam curves;
 //! * `impulse.png`: Ī_t vs t̂ (Fig. 13a), finite columns, with Eq. (22) for a free target;
 //! * `target_velocity.png`: v_t/v₀ vs t̂, free targets;
-//! * `profiles.png`: ⟨v₂⟩/v₀ vs x₂/D at the profile times (Fig. 7), DEM runs.
+//! * `profiles.png`: ⟨v₂⟩/v₀ vs x₂/D at the profile times (Fig. 7), DEM runs;
+//! * `shock.png`: the steady window's profiles in the frame of the front, their average and
+//!   the crossings that give the shock width (§3.3), DEM runs with a shock in the window.
 
 use anyhow::Result;
 use case::profile::Profile;
 use case::series::Row;
 use case::spec::{Case, Height, ModelKind, Sides, TargetSpec};
 use viz::plot::Marker;
-use viz::{Colormap, Figure, LegendPosition, Series, Style};
+use viz::{Colormap, ColourBar, Figure, LegendPosition, Series, Style};
 
 /// Width and height of every line figure [px].
 pub const FIGURE_PX: (u32, u32) = (900, 600);
@@ -282,7 +284,8 @@ pub fn velocity_figure(c: &Case, curves: &[Curve]) -> Result<Option<FigureFile>>
     }))
 }
 
-/// ⟨v₂⟩/v₀ vs x₂/D at the profile times (Fig. 7).
+/// ⟨v₂⟩/v₀ vs x₂/D at the profile times (Fig. 7), coloured by t̄ (a colour bar, not a legend:
+/// a run takes dozens of profiles).
 pub fn profiles_figure(c: &Case, profiles: &[Profile]) -> Result<Option<FigureFile>> {
     if profiles.is_empty() {
         return Ok(None);
@@ -293,15 +296,21 @@ pub fn profiles_figure(c: &Case, profiles: &[Profile]) -> Result<Option<FigureFi
         "⟨v₂⟩/v₀  [–]",
         c,
     );
-    let n = profiles.len();
+    let t0 = profiles
+        .iter()
+        .map(|p| p.t_bar)
+        .fold(f64::INFINITY, f64::min);
+    let t1 = profiles
+        .iter()
+        .map(|p| p.t_bar)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let bar = ColourBar {
+        span: (0.0, 0.85),
+        ..ColourBar::new("t̄", (t0, t1), Colormap::Viridis)
+    };
     let mut lo: f64 = -1.1;
     let mut hi: f64 = 0.2;
-    for (k, p) in profiles.iter().enumerate() {
-        let frac = if n > 1 {
-            k as f64 / (n - 1) as f64
-        } else {
-            0.0
-        };
+    for p in profiles {
         let pts: Vec<(f64, f64)> = p
             .strips
             .iter()
@@ -311,11 +320,13 @@ pub fn profiles_figure(c: &Case, profiles: &[Profile]) -> Result<Option<FigureFi
             lo = lo.min(v - 0.05);
             hi = hi.max(v + 0.05);
         }
-        f.series.push(
-            Series::line(format!("t̄ = {}", fmt_num(p.t_bar)), pts)
-                .with_colour(Colormap::Viridis.rgb(0.85 * frac)),
-        );
+        f.series.push(Series {
+            style: Style::Line { width_px: 1 },
+            ..Series::line("", pts).with_colour(bar.rgb(p.t_bar))
+        });
     }
+    f.colour_bar = Some(bar);
+    f.legend = LegendPosition::Hidden;
     f.y_range = Some((lo.max(-3.0), hi.min(3.0)));
     if c.height == Height::SemiInfinite {
         // As the snapshots: three heights of the final compacted zone plus 50 D; above it the
@@ -332,7 +343,117 @@ pub fn profiles_figure(c: &Case, profiles: &[Profile]) -> Result<Option<FigureFi
     Ok(Some(FigureFile {
         file: "figures/profiles.png".into(),
         caption: "Mean v₂ of the discs in 0.5 D strips against the strip mid-point x₂, at the \
-                  profile times (cf. Fig. 7)."
+                  profile times (cf. Fig. 7), coloured by t̄."
+            .into(),
+        png: viz::line_figure(&f)?,
+    }))
+}
+
+/// The shock in the frame of the front (docs/physics.md §5.3): the profiles of the steady
+/// window shifted by their own front, their count-weighted average and its monotone fit, with
+/// the −0.85 and −0.15 crossings that give w. `None` when the window has no complete shock.
+pub fn shock_figure(c: &Case, profiles: &[Profile]) -> Result<Option<FigureFile>> {
+    let window = c.file.run.steady_window_t_bar;
+    let Some(est) = case::shock::steady_shock_width(profiles, window) else {
+        return Ok(None);
+    };
+    let mut f = new_figure(
+        "Shock in the frame of the front (paper §3.3)",
+        "(x₂ − x_f)/D  [–]",
+        "⟨v₂⟩/v₀  [–]",
+        c,
+    );
+    let half = (2.0 * est.w_over_d).max(5.0);
+    let (x0, x1) = (est.lower_over_d - half, est.upper_over_d + half);
+    let grey = [195, 195, 195];
+    let mut first = true;
+    for p in profiles
+        .iter()
+        .filter(|p| p.t_bar >= window[0] && p.t_bar <= window[1])
+    {
+        let Some(xf) = case::shock::front(&p.strips) else {
+            continue;
+        };
+        let pts: Vec<(f64, f64)> = p
+            .strips
+            .iter()
+            .map(|s| (s.x2_over_d - xf, s.v2_over_v0))
+            .collect();
+        let label = if first {
+            "single profiles, each shifted by its front x_f".to_string()
+        } else {
+            String::new()
+        };
+        first = false;
+        f.series.push(Series {
+            style: Style::Line { width_px: 1 },
+            ..Series::line(label, pts).with_colour(grey)
+        });
+    }
+    let (a, b) = (window[0], window[1].min(c.end_time / c.t_bar_unit()));
+    let avg: Vec<(f64, f64)> = est
+        .average
+        .iter()
+        .map(|s| (s.x2_over_d, s.v2_over_v0))
+        .collect();
+    f.series.push(
+        Series {
+            style: Style::Markers {
+                shape: Marker::Dot,
+                size_px: 3,
+            },
+            ..Series::markers(
+                format!(
+                    "average of {} profiles, {} ≤ t̄ ≤ {}",
+                    est.profiles,
+                    fmt_num(a),
+                    fmt_num(b)
+                ),
+                avg,
+            )
+        }
+        .with_colour([0, 0, 0]),
+    );
+    let fit: Vec<(f64, f64)> = est
+        .fit
+        .iter()
+        .map(|s| (s.x2_over_d, s.v2_over_v0))
+        .collect();
+    f.series
+        .push(Series::line("monotone fit", fit).with_colour([0, 114, 178]));
+    for (k, lvl) in [case::shock::UPPER_LEVEL, case::shock::LOWER_LEVEL]
+        .into_iter()
+        .enumerate()
+    {
+        let label = if k == 0 {
+            "⟨v₂⟩/v₀ = −0.85, −0.15"
+        } else {
+            ""
+        };
+        f.series
+            .push(Series::dashed(label, vec![(x0, lvl), (x1, lvl)]).with_colour([120, 120, 120]));
+    }
+    let w_label = match est.se_over_d {
+        Some(se) => format!("w = {:.2} ± {:.2} D", est.w_over_d, se),
+        None => format!("w = {:.2} D", est.w_over_d),
+    };
+    for (k, x) in [est.lower_over_d, est.upper_over_d].into_iter().enumerate() {
+        let label = if k == 0 {
+            w_label.clone()
+        } else {
+            String::new()
+        };
+        f.series
+            .push(Series::dashed(label, vec![(x, -1.2), (x, 0.3)]).with_colour([213, 94, 0]));
+    }
+    f.x_range = Some((x0, x1));
+    f.y_range = Some((-1.3, 0.4));
+    f.legend = LegendPosition::LowerLeft;
+    Ok(Some(FigureFile {
+        file: "figures/shock.png".into(),
+        caption: "The shock of the steady window in the frame of the front: each profile shifted \
+                  by its −0.5 crossing x_f, the count-weighted average, its monotone fit and the \
+                  −0.85 and −0.15 crossings whose distance is w (docs/physics.md §5.3)."
             .into(),
         png: viz::line_figure(&f)?,
     }))
@@ -352,6 +473,7 @@ pub fn run_figures(
     out.extend(impulse_figure(c, &curves)?);
     out.extend(velocity_figure(c, &curves)?);
     out.extend(profiles_figure(c, profiles)?);
+    out.extend(shock_figure(c, profiles)?);
     Ok(out)
 }
 

@@ -32,8 +32,8 @@ pub use colormap::{Colormap, Rgb};
 pub use dump::{dump_text, parse_dump, DumpAtom, DumpBox, DumpFrame, DumpParticles};
 pub use error::VizError;
 pub use plot::{
-    line_figure, render_figure, Figure, LegendPosition, Marker, PixelMap, RenderedFigure, Series,
-    Style,
+    line_figure, render_figure, ColourBar, Figure, LegendPosition, Marker, PixelMap,
+    RenderedFigure, Series, Style,
 };
 pub use report::{referenced_files, report_html, symbol_html, FigureRef, Report, SummaryRow};
 pub use snapshot::{render_snapshot, snapshot_png, RenderedSnapshot, Snapshot, SnapshotLayout};

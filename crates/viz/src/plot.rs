@@ -12,7 +12,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::clip::clip_polyline;
-use crate::colormap::Rgb;
+use crate::colormap::{normalise, Colormap, Rgb};
 use crate::font::{ensure_registered, FONT_FAMILY};
 use crate::text::TextBackend;
 use crate::util::{draw_err, encode_png, fmt_tick, sanitise_range};
@@ -145,6 +145,39 @@ pub enum LegendPosition {
     Hidden,
 }
 
+/// A colour bar drawn at the right of the plot area, for series coloured by a quantity (e.g.
+/// the time of each profile) instead of labelled one by one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColourBar {
+    /// Text above the bar, e.g. "t̄".
+    pub label: String,
+    /// The values at the bottom and at the top of the bar.
+    pub range: (f64, f64),
+    /// The colour map.
+    pub colormap: Colormap,
+    /// The part of the colour map the bar spans, as fractions of it (e.g. (0, 0.85) to leave
+    /// out viridis' pale yellow end).
+    pub span: (f64, f64),
+}
+
+impl ColourBar {
+    /// A bar over the whole of `colormap` for values in `range`.
+    pub fn new(label: impl Into<String>, range: (f64, f64), colormap: Colormap) -> Self {
+        ColourBar {
+            label: label.into(),
+            range,
+            colormap,
+            span: (0.0, 1.0),
+        }
+    }
+
+    /// The colour of value `v` (clamped to the range; NaN gives the map's NaN colour).
+    pub fn rgb(&self, v: f64) -> Rgb {
+        self.colormap
+            .rgb(self.span.0 + (self.span.1 - self.span.0) * normalise(v, self.range))
+    }
+}
+
 /// A 2D line/marker figure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
@@ -168,6 +201,8 @@ pub struct Figure {
     pub caption: Option<String>,
     /// Legend placement.
     pub legend: LegendPosition,
+    /// A colour bar at the right of the plot area; `None`: none.
+    pub colour_bar: Option<ColourBar>,
 }
 
 impl Figure {
@@ -188,6 +223,7 @@ impl Figure {
             y_range: None,
             caption: None,
             legend: LegendPosition::UpperRight,
+            colour_bar: None,
         }
     }
 }
@@ -303,6 +339,12 @@ fn draw_figure(
         0
     };
     let (plot_root, caption_root) = root.split_vertically(h.saturating_sub(caption_h));
+    let bar_w = if fig.colour_bar.is_some() {
+        px(90.0) as u32
+    } else {
+        0
+    };
+    let (plot_root, bar_root) = plot_root.split_horizontally(w.saturating_sub(bar_w));
 
     let mut chart = ChartBuilder::on(&plot_root)
         .caption(&fig.title, (FONT_FAMILY, px(24.0)))
@@ -427,6 +469,11 @@ fn draw_figure(
         }
     }
 
+    if let Some(bar) = &fig.colour_bar {
+        let (_, ys) = chart.plotting_area().get_pixel_range();
+        draw_colour_bar(&bar_root, bar, (ys.start, ys.end), px)?;
+    }
+
     if let Some(text) = &fig.caption {
         let style = TextStyle::from((FONT_FAMILY, px(15.0)).into_font())
             .color(&RGBColor(70, 70, 70))
@@ -452,6 +499,57 @@ fn draw_figure(
     };
     root.present().map_err(draw_err)?;
     Ok(map)
+}
+
+/// The colour bar in its strip `area` (at the right of the plot), spanning the plot area's
+/// rows `rows`: a gradient with a frame, five ticks labelled with their values, the label above.
+fn draw_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    bar: &ColourBar,
+    rows: (i32, i32),
+    px: impl Fn(f64) -> i32,
+) -> Result<(), VizError> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let (top, bottom) = (rows.0.max(px(40.0)), rows.1);
+    let (x0, x1) = (px(6.0), px(24.0));
+    let bh = (bottom - top).max(1);
+    for j in 0..bh {
+        let t = 1.0 - (j as f64 + 0.5) / bh as f64;
+        let v = bar.range.0 + t * (bar.range.1 - bar.range.0);
+        let c = bar.rgb(v);
+        area.draw(&Rectangle::new(
+            [(x0, top + j), (x1, top + j + 1)],
+            RGBColor(c[0], c[1], c[2]).filled(),
+        ))
+        .map_err(draw_err)?;
+    }
+    area.draw(&Rectangle::new(
+        [(x0, top), (x1, bottom)],
+        BLACK.stroke_width(1),
+    ))
+    .map_err(draw_err)?;
+    let span = bar.range.1 - bar.range.0;
+    let tick = TextStyle::from((FONT_FAMILY, px(14.0)).into_font())
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    for k in 0..=4 {
+        let f = k as f64 / 4.0;
+        let y = bottom - (f * bh as f64).round() as i32;
+        area.draw(&PathElement::new(
+            vec![(x1, y), (x1 + px(4.0), y)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(draw_err)?;
+        let label = fmt_tick(bar.range.0 + f * span, span.abs());
+        area.draw(&Text::new(label, (x1 + px(7.0), y), tick.clone()))
+            .map_err(draw_err)?;
+    }
+    let head = TextStyle::from((FONT_FAMILY, px(17.0)).into_font())
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Bottom));
+    area.draw(&Text::new(bar.label.as_str(), (x0, top - px(8.0)), head))
+        .map_err(draw_err)?;
+    Ok(())
 }
 
 #[cfg(test)]

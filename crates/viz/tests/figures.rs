@@ -5,7 +5,9 @@ use image::RgbImage;
 use viz::colormap::{Colormap, NAN_COLOUR};
 use viz::plot::{Marker, PALETTE};
 use viz::snapshot::{render_snapshot, BACKGROUND, TARGET_COLOUR};
-use viz::{render_figure, snapshot_png, Figure, Series, Snapshot, Style};
+use viz::{
+    render_figure, snapshot_png, ColourBar, Figure, LegendPosition, Series, Snapshot, Style,
+};
 
 fn decode(png: &[u8]) -> RgbImage {
     image::load_from_memory_with_format(png, image::ImageFormat::Png)
@@ -86,6 +88,43 @@ fn figure_png_has_size_and_curves_where_mapped() {
     // and nowhere else than on its line: far above it there is no palette-2 pixel
     let above = out.map.to_pixel(2000.0, 2.8);
     assert!(!near(&img, above, 3, PALETTE[2]));
+}
+
+#[test]
+fn a_colour_bar_shows_the_colours_of_its_range_beside_the_plot() {
+    // Forty lines coloured by a value in [60, 600], no legend: the bar at the right runs from
+    // the colour of 60 at the bottom to that of 600 at the top, outside the plot area.
+    let bar = ColourBar {
+        span: (0.0, 0.85),
+        ..ColourBar::new("t̄", (60.0, 600.0), Colormap::Viridis)
+    };
+    let mut fig = Figure::new("profiles", "x", "v");
+    for k in 0..40 {
+        let t = 60.0 + 540.0 * k as f64 / 39.0;
+        let x = k as f64;
+        fig.series
+            .push(Series::line("", vec![(x, 0.0), (x + 5.0, -1.0)]).with_colour(bar.rgb(t)));
+    }
+    fig.legend = LegendPosition::Hidden;
+    fig.colour_bar = Some(bar.clone());
+    let out = render_figure(&fig).unwrap();
+    let img = decode(&out.png);
+    let (_, y0, x1, y1) = out.map.plot_area_px;
+    // The bar's column: right of the plot area, the first pixels carrying the bottom colour.
+    let bottom = bar.rgb(60.0);
+    let top = bar.rgb(600.0);
+    let close = |a: [u8; 3], b: [u8; 3]| (0..3).all(|i| a[i].abs_diff(b[i]) <= 8);
+    let col = (x1 as u32..img.width())
+        .find(|&x| close(img.get_pixel(x, (y1 - 3) as u32).0, bottom))
+        .expect("the bar's bottom colour right of the plot");
+    let got = img.get_pixel(col + 2, (y0 + 3) as u32).0;
+    assert!(close(got, top), "top colour {got:?}, want {top:?}");
+    assert_eq!(bar.rgb(f64::NAN), NAN_COLOUR);
+    assert_eq!(bar.rgb(1e9), top, "clamped to the range");
+    // Without the bar the plot area is wider.
+    let mut plain = fig.clone();
+    plain.colour_bar = None;
+    assert!(render_figure(&plain).unwrap().map.plot_area_px.2 > x1 + 50);
 }
 
 #[test]
