@@ -404,8 +404,8 @@ fn validate_run_tuning(r: &RunFile) -> Result<(), CaseError> {
     Ok(())
 }
 
-/// `run.profile_times_t_bar` in t̄, recorded as given; empty: k/10 of the end (to ten
-/// significant digits, the last one exactly the end).
+/// `run.profile_times_t_bar` in t̄, recorded as given; empty: the default times of
+/// [`crate::spec::default_profile_times`] (every few t̄ across the steady window).
 fn profile_times(r: &RunFile, end_t_bar: f64) -> Result<Vec<f64>, CaseError> {
     let mut profile_t_bar = vec![];
     for &tp in &r.profile_times_t_bar {
@@ -419,16 +419,7 @@ fn profile_times(r: &RunFile, end_t_bar: f64) -> Result<Vec<f64>, CaseError> {
         profile_t_bar.push(tp);
     }
     if profile_t_bar.is_empty() {
-        profile_t_bar = (1..=10)
-            .map(|k| {
-                let tb = end_t_bar * k as f64 / 10.0;
-                if k == 10 {
-                    end_t_bar
-                } else {
-                    format!("{tb:.9e}").parse::<f64>().unwrap_or(tb)
-                }
-            })
-            .collect();
+        profile_t_bar = crate::spec::default_profile_times(end_t_bar, r.steady_window_t_bar);
     }
     Ok(profile_t_bar)
 }
