@@ -321,10 +321,10 @@ pub fn parse_csv_xy(text: &str) -> Result<Vec<ImportedDisc>, CaseError> {
     Ok(discs)
 }
 
-/// Write a LAMMPS data file (atom_style sphere, SI units) in the layout of
-/// `shared/lammps/gen_column.py`: title `column`, `N atoms`, `1 atom types`, the box
-/// (`x_bounds`, `y_bounds` in m; z from −D/2 to D/2, which is gen_column.py's ±1e-4 m for
-/// D = 200 µm), `Atoms # sphere`, then `id 1 diameter density x y 0` with ids 1..N.
+/// Write a LAMMPS data file (atom_style sphere, SI units) in the usual layout of a column
+/// generator's output: title `column`, `N atoms`, `1 atom types`, the box (`x_bounds`,
+/// `y_bounds` in m; z from −D/2 to D/2, ±1e-4 m for D = 200 µm), `Atoms # sphere`, then
+/// `id 1 diameter density x y 0` with ids 1..N.
 ///
 /// Numbers are written in the shortest form that reads back to the same f64 (Rust's `{:e}`,
 /// as exact as C's `%.17g`), so [`parse_lammps_data`] returns the positions bit for bit.

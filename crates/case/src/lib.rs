@@ -1,6 +1,6 @@
 //! sandslug's problems: the case file and its validation, the column generator and importers,
 //! the three boundary-value problems of the paper (A: fixed target, B: free target, C:
-//! unconstrained column) built on the `dem` engine, and the observables of spec §5.
+//! unconstrained column) built on the `dem` engine, and the observables of docs/physics.md §5.
 
 #![forbid(unsafe_code)]
 

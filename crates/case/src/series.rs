@@ -1,5 +1,5 @@
 //! The time series a run records at each output interval, and the steady-state analysis of it
-//! (spec §5).
+//! (docs/physics.md §5).
 
 use serde::Serialize;
 

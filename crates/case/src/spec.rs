@@ -1,5 +1,5 @@
 //! The case file: every key of the public interface with the paper's reference value as default
-//! (spec §3 table and §4), and its validation into [`Case`].
+//! (docs/physics.md §3 table and §4), and its validation into [`Case`].
 //!
 //! The CLI parses TOML text into [`CaseFile`] (unknown keys are hard errors through
 //! `deny_unknown_fields`), applies `--set` overrides, then calls [`CaseFile::validate`]. The

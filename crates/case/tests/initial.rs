@@ -8,7 +8,7 @@ use case::CaseError;
 
 const D: f64 = 2e-4;
 
-/// A file in the layout of shared/lammps/gen_column.py (`%g` diameter, `%.9g` positions),
+/// A file in the layout of a column generator's output (`%g` diameter, `%.9g` positions),
 /// with a comment, a `Velocities` section and a `Masses` section around the atoms.
 const GOOD: &str = "column\n\
 \n\

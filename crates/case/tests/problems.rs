@@ -1,8 +1,8 @@
-//! The problems of spec §4 at quick scale (spec §8), against what the paper reports (spec §7) and
+//! The problems of docs/physics.md §4 at quick scale (docs/physics.md §8), against what the paper reports (docs/physics.md §7) and
 //! against conservation of momentum.
 //!
 //! Problem B: ρ̄ = 0.2, v̄0 = 0.304, W = 50 D, H = 100 D (1273 discs), frictionless side walls
-//! (spec §4: the walls then take no x2 momentum), run to steady state or t̂ = 3. Problem C:
+//! (docs/physics.md §4: the walls then take no x2 momentum), run to steady state or t̂ = 3. Problem C:
 //! ρ̄ = 0.4, W = H = 60 D (1833 discs). Each run takes about a second (2 cores).
 
 use case::setup::generate_positions;
@@ -73,7 +73,7 @@ fn problem_b_light_target_ends_near_half_v0_and_momentum_rises_with_mass_ratio()
         let iss = s.It_ss_over_I0.unwrap();
         let (ir, ib) = (s.IR_ss_over_I0.unwrap(), s.Ib_ss_over_I0.unwrap());
         if let Some(m) = mbar {
-            // The target's final momentum is the impulse it received (spec §5).
+            // The target's final momentum is the impulse it received (docs/physics.md §5).
             let mt = s.Mt.unwrap();
             let vt = iss * s.I0.unwrap() / mt;
             assert!((vt / (s.target_final_velocity_over_v0 * r.case.v0) - 1.0).abs() < 1e-9);

@@ -1,4 +1,4 @@
-//! Strip velocity profiles ⟨v2⟩(x2) and the shock width (spec §5, paper §3.3).
+//! Strip velocity profiles ⟨v2⟩(x2) and the shock width (docs/physics.md §5, paper §3.3).
 
 use case::profile::{shock_width, strip_profile, Strip, STRIP_D};
 use case::setup::{build_world, generate_positions};

@@ -2,7 +2,7 @@
 //! the paper used), from the same initial state, and the comparison of the momentum the sand
 //! has given up over time.
 //!
-//! The deck `in.sandslug` follows `../shared/lammps/in.case` with every value written in:
+//! The deck `in.sandslug` is a LAMMPS granular deck with every value written in:
 //! `pair gran/hooke/history` and `fix wall/gran hooke/history` with K_n, K_s, the γ_n of each
 //! contact type (disc–disc with m_eff = m_p/2, disc–target and disc–side-wall with m_eff = m_p,
 //! each from its own e), μ of each contact type, no tangential damping; `fix nve/sphere disc`

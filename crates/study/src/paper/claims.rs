@@ -1,4 +1,4 @@
-//! Claims P1–P13 (spec §7), the checks that bear on them and their verdicts.
+//! Claims P1–P13 (docs/physics.md §7), the checks that bear on them and their verdicts.
 //!
 //! A check compares measured values (from this invocation's runs, never from the paper) with a
 //! stated criterion; the paper's own number, where it gives one, is shown in its own
@@ -6,7 +6,7 @@
 
 use std::fmt::Write as _;
 
-/// Text of a claim (spec §7).
+/// Text of a claim (docs/physics.md §7).
 pub fn statement(id: &str) -> &'static str {
     match id {
         "P1" => "ρ̄=0.2, v̄0=0.304, fixed target: p̄ falls through an initial transient, then is steady at ≈1.2 for t̄ ≥ 2000",
@@ -222,7 +222,7 @@ pub fn claims_md(
     s.push_str("Every measured value comes from the runs listed below; the \"paper says\" column is the paper's own statement, for comparison only.\n\n");
     let mut ids: Vec<&str> = claims.iter().map(|c| c.id).collect();
     ids.dedup();
-    s.push_str("## Claims this figure bears on (spec §7)\n\n");
+    s.push_str("## Claims this figure bears on (docs/physics.md §7)\n\n");
     for id in &ids {
         let _ = writeln!(s, "- **{id}**: {}", statement(id));
     }

@@ -1,5 +1,5 @@
 //! `sandslug paper FIG`: the paper's figures as built-in sweeps, redrawn from runs, with the
-//! claims of spec §7 they bear on checked against the measured values.
+//! claims of docs/physics.md §7 they bear on checked against the measured values.
 //!
 //! Every figure's runs are sweeps ([`crate::sweep`]) in `DIR/runs/<sweep>/`, shared between
 //! the figures that use the same runs (Figs. 13, 14a, 15 and 16 share `B_M`) and resumed like
@@ -7,7 +7,7 @@
 //! are in [`sizes`], the built-in sweeps in [`sweeps`], the figures in [`figs`] and the claims
 //! and their checks in [`claims`].
 //!
-//! Scales (spec §8): `paper` has the paper's sizes (W = 500 D, t̄ ≤ 4000, M_s = 135 kg/m²,
+//! Scales (docs/physics.md §8): `paper` has the paper's sizes (W = 500 D, t̄ ≤ 4000, M_s = 135 kg/m²,
 //! problem C with W, H ≥ 500 D) and the paper's side-wall friction μ = 0.7; `quick` has
 //! W = 50 D, t̄ ≤ 400 (600 for Fig. 5b), M_s = 10.8 kg/m² (H = 20 D/ρ̄), problem C with
 //! W·H = 7200 D², and frictionless side walls (narrow columns would otherwise lose much of

@@ -1,4 +1,4 @@
-//! The three scales of `sandslug paper` (spec §8): the problem sizes and parameter lists of
+//! The three scales of `sandslug paper` (docs/physics.md §8): the problem sizes and parameter lists of
 //! each, and the captions that state them.
 
 /// Problem sizes.

@@ -16,7 +16,7 @@
 //! ```
 //!
 //! One rule goes beyond `--set`: `target.mass_ratio = inf` is the fixed target (M̄ → ∞,
-//! spec §4), so it sets `target.kind = "fixed"` and drops the mass; a finite mass ratio
+//! docs/physics.md §4), so it sets `target.kind = "fixed"` and drops the mass; a finite mass ratio
 //! sets `target.kind = "free"`.
 
 use crate::config::{apply_set, InputError};

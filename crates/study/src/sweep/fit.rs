@@ -1,4 +1,4 @@
-//! Least-squares fit of Eq. 20 with an effective restitution (paper §4.2, spec §5):
+//! Least-squares fit of Eq. 20 with an effective restitution (paper §4.2, docs/physics.md §5):
 //! Ī_t^ss = M̄/(1 + M̄)·(1 + e_eff).
 //!
 //! With a_i = M̄_i/(1 + M̄_i) (a = 1 for M̄ = ∞, the fixed target) and y_i = Ī_t^ss of run i,
