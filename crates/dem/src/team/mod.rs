@@ -240,7 +240,13 @@ fn help(team: &Team) {
 /// The number of members of the calling thread's team: 1 and the helpers that have joined
 /// (only grows), or 1 outside a loop of steps run by [`on_pool`] and inside a team task.
 pub fn members() -> usize {
-    team_of_caller().map_or(1, |(_, m)| m)
+    if IN_TASK.get() {
+        return 1;
+    }
+    LEADS.with_borrow(|t| {
+        t.as_ref()
+            .map_or(1, |t| 1 + t.helpers.load(Ordering::Acquire))
+    })
 }
 
 /// Call `task(t)` for every member t of the calling thread's team, member t on its own thread
