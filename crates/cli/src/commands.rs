@@ -30,6 +30,14 @@ pub fn set_threads(threads: Option<usize>) -> Result<()> {
     Ok(())
 }
 
+/// `--kernel NAME`: the engine's passes, refused (exit 2) when unknown or beyond this processor.
+pub fn pick_kernel(name: &str) -> Result<study::Kernel, InputError> {
+    study::Kernel::from_name(name).map_err(InputError::Kernel)
+}
+
+/// `--threads` and `--kernel`.
+pub type Engine<'a> = (Option<usize>, &'a str);
+
 /// The environment variable that makes every DEM run raise its interrupt, as SIGINT does, at
 /// its first chunk boundary at or after the step it gives (for tests: an interrupt at a known
 /// point of a run). Not an option, so not in `--help`.
@@ -57,11 +65,12 @@ pub fn run(
     path: &Path,
     out: Option<PathBuf>,
     sets: &[String],
-    threads: Option<usize>,
+    (threads, kernel): Engine,
     frames: Option<usize>,
     no_foam: bool,
     resume: bool,
 ) -> Result<()> {
+    let kernel = pick_kernel(kernel)?;
     set_threads(threads)?;
     let mut loaded = load_case(path, sets)?;
     if let Some(n) = frames {
@@ -78,6 +87,7 @@ pub fn run(
         foam_overlay: !no_foam,
         resume,
         interrupt: interrupt()?,
+        kernel,
     };
     execute_with(&loaded, &out, &opts, &mut Bar::default()).map(|_| ())
 }
@@ -120,13 +130,14 @@ pub fn demo(out: &Path, threads: Option<usize>) -> Result<()> {
 /// `sandslug bench`.
 pub fn bench(
     which: study::bench::BenchCase,
-    threads: Option<usize>,
+    (threads, kernel): Engine,
     steps: Option<u64>,
     sets: &[String],
     write_data: Option<PathBuf>,
 ) -> Result<()> {
+    let kernel = pick_kernel(kernel)?;
     set_threads(threads)?;
-    study::bench::bench(which, steps, sets, write_data)
+    study::bench::bench(which, kernel, steps, sets, write_data)
 }
 
 /// `sandslug sweep`.
@@ -136,7 +147,7 @@ pub fn sweep(
     out: Option<PathBuf>,
     sets: &[String],
     jobs: Option<usize>,
-    threads: Option<usize>,
+    (threads, kernel): Engine,
     limit: Option<usize>,
     dry_run: bool,
 ) -> Result<()> {
@@ -148,6 +159,7 @@ pub fn sweep(
         threads,
         limit,
         dry_run,
+        kernel: pick_kernel(kernel)?,
         interrupt: interrupt()?,
     };
     study::sweep::command(&cmd, &console::start)
@@ -159,7 +171,7 @@ pub fn paper(
     scale: &str,
     out: Option<PathBuf>,
     jobs: Option<usize>,
-    threads: Option<usize>,
+    (threads, kernel): Engine,
     dry_run: bool,
 ) -> Result<()> {
     let cmd = PaperCommand {
@@ -169,6 +181,7 @@ pub fn paper(
         jobs,
         threads,
         dry_run,
+        kernel: pick_kernel(kernel)?,
         interrupt: interrupt()?,
     };
     study::paper::command(&cmd, &console::start)

@@ -48,6 +48,10 @@ enum Command {
         /// Worker threads (default: all cores). Results are identical for any count.
         #[arg(long)]
         threads: Option<usize>,
+        /// The engine's passes: auto (the fastest this processor runs), scalar, avx2, avx512
+        /// or neon. Results are identical with any.
+        #[arg(long, default_value = "auto")]
+        kernel: String,
         /// Also take N particle snapshots evenly spaced from t = 0 to the end.
         #[arg(long, value_name = "N")]
         frames: Option<usize>,
@@ -115,6 +119,10 @@ enum Command {
         /// Worker threads.
         #[arg(long)]
         threads: Option<usize>,
+        /// The engine's passes: auto (the fastest this processor runs), scalar, avx2, avx512
+        /// or neon. Results are identical with any.
+        #[arg(long, default_value = "auto")]
+        kernel: String,
         /// Steps (default: 20,000 for b1, 24,000 for dense, to t̄ = 4000 for paper-a).
         #[arg(long)]
         steps: Option<u64>,
@@ -141,6 +149,10 @@ enum Command {
         /// Worker threads in all (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// The engine's passes: auto (the fastest this processor runs), scalar, avx2, avx512
+        /// or neon. Results are identical with any.
+        #[arg(long, default_value = "auto")]
+        kernel: String,
         /// Run at most N unfinished points, then stop (rerun to go on).
         #[arg(long, value_name = "N")]
         limit: Option<usize>,
@@ -164,6 +176,10 @@ enum Command {
         /// Worker threads in all (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// The engine's passes: auto (the fastest this processor runs), scalar, avx2, avx512
+        /// or neon. Results are identical with any.
+        #[arg(long, default_value = "auto")]
+        kernel: String,
         /// Validate every run of the figure(s) and print their number and cost; run nothing.
         #[arg(long)]
         dry_run: bool,
@@ -219,10 +235,19 @@ fn main() -> ExitCode {
             out,
             sets,
             threads,
+            kernel,
             frames,
             no_foam,
             resume,
-        } => commands::run(&case, out, &sets, threads, frames, no_foam, resume),
+        } => commands::run(
+            &case,
+            out,
+            &sets,
+            (threads, &kernel),
+            frames,
+            no_foam,
+            resume,
+        ),
         Command::Compare {
             case,
             out,
@@ -238,27 +263,30 @@ fn main() -> ExitCode {
         Command::Bench {
             case,
             threads,
+            kernel,
             steps,
             sets,
             write_data,
-        } => commands::bench(case.into(), threads, steps, &sets, write_data),
+        } => commands::bench(case.into(), (threads, &kernel), steps, &sets, write_data),
         Command::Sweep {
             sweep,
             out,
             sets,
             jobs,
             threads,
+            kernel,
             limit,
             dry_run,
-        } => commands::sweep(&sweep, out, &sets, jobs, threads, limit, dry_run),
+        } => commands::sweep(&sweep, out, &sets, jobs, (threads, &kernel), limit, dry_run),
         Command::Paper {
             fig,
             scale,
             out,
             jobs,
             threads,
+            kernel,
             dry_run,
-        } => commands::paper(&fig, &scale, out, jobs, threads, dry_run),
+        } => commands::paper(&fig, &scale, out, jobs, (threads, &kernel), dry_run),
     };
     match res {
         Ok(()) => ExitCode::SUCCESS,

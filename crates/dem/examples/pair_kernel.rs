@@ -6,15 +6,13 @@
 //! (The pair passes repeat without a drift, so the touching pairs' histories grow and they all
 //! slide.)
 //!
-//! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS] [SIDE] [PASS]`
-//! (default 1 thread, a lattice of SIDE = 100 discs square, PASS `best`: the vector pass for
-//! the chunks where enough entries touch, on a processor with AVX-512F; `scalar` forces the
-//! scalar one). Each round does the same work whatever the size, so a larger SIDE gives fewer
-//! passes per round. The lattice is no guide to the choice between the passes: its pattern of
-//! touching and non-touching entries repeats from row to row, so the scalar pass's branch on it
-//! is well predicted and the scalar pass is the faster here (600 × 600 discs, 1 thread: 5.4
-//! against 8.5 ns per entry), where in a run the pattern is irregular and the vector pass
-//! takes a quarter off the pair stage (see `dem/src/pairs/avx512.rs`).
+//! Usage: `cargo run --release -p sandslug-dem --example pair_kernel [THREADS] [SIDE] [KERNEL]`
+//! (default 1 thread, a lattice of SIDE = 100 discs square, KERNEL `auto`, the fastest this
+//! processor runs, or `scalar`, `avx2`, `avx512`, `neon`). Each round does the same work
+//! whatever the size, so a larger SIDE gives fewer passes per round. The lattice is no guide to
+//! the choice between the passes: its pattern of touching and non-touching entries repeats from
+//! row to row, so the scalar pass's branch on it is well predicted, where in a run the pattern
+//! is irregular (`sandslug bench` measures whole runs).
 #[path = "../tests/common/mod.rs"]
 mod common;
 use common::D;
@@ -26,19 +24,16 @@ fn main() {
         None => default,
         Some(Ok(t)) if t > 0 => t,
         _ => {
-            eprintln!("usage: pair_kernel [THREADS] [SIDE] [best|scalar], THREADS and SIDE positive whole numbers");
+            eprintln!("usage: pair_kernel [THREADS] [SIDE] [KERNEL], THREADS and SIDE positive whole numbers");
             std::process::exit(2);
         }
     };
     let (threads, side) = (arg(1, 1), arg(2, 100));
-    let kernel = match std::env::args().nth(3).as_deref() {
-        None | Some("best") => Kernel::best(),
-        Some("scalar") => Kernel::scalar(),
-        Some(other) => {
-            eprintln!("unknown pass {other:?}: give best or scalar");
-            std::process::exit(2);
-        }
-    };
+    let name = std::env::args().nth(3).unwrap_or_else(|| "auto".into());
+    let kernel = Kernel::from_name(&name).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2);
+    });
     let spec = common::lattice(side, side, 3);
     // The same work per round whatever the size.
     let scale = |reps: usize| (reps * 10_000 / (side * side)).max(1);

@@ -1,7 +1,7 @@
 //! The pair pass (each pair once, both discs served, chunks of discs coloured by how far their
 //! entries reach) against brute force over all pairs, on columns where entries cross one and two
 //! chunk boundaries and the periodic seam; the same bits on 1 and 2 threads; and the same bits
-//! from the scalar and the vector pass.
+//! from every kernel this processor runs and the scalar pass.
 
 mod common;
 use common::*;
@@ -129,18 +129,34 @@ fn pair_forces_are_the_same_bits_on_one_two_and_three_threads() {
     assert_eq!(a, run(3).0);
 }
 
-/// The state after `steps` steps of `w` with the pair pass `kernel`, as bits.
-fn bits_after(mut w: World, kernel: Kernel, steps: usize) -> Vec<u64> {
-    let mut pipe = Pipeline::new();
-    pipe.kernel = kernel;
-    for _ in 0..steps {
-        pipe.step(&mut w).unwrap();
-    }
+/// The state after `steps` steps of `w` with `kernel` on `threads` threads, as bits: positions,
+/// velocities, spins, forces, torques, every list entry's history, the target's impulse and the
+/// largest overlap.
+fn bits_after(mut w: World, kernel: Kernel, steps: usize, threads: usize) -> Vec<u64> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        dem::on_pool(|| {
+            let mut pipe = Pipeline::new();
+            pipe.kernel = kernel;
+            for _ in 0..steps {
+                pipe.step(&mut w).unwrap();
+            }
+        })
+    });
     let p = w.synced_particles().expect("positions current");
     let mut bits: Vec<u64> = [&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.tq]
         .iter()
         .flat_map(|a| a.iter().map(|v| v.to_bits()))
         .collect();
+    bits.extend(
+        w.neighbors
+            .chunks
+            .iter()
+            .flat_map(|c| c.xi.iter().map(|v| v.to_bits())),
+    );
     bits.push(w.impulses.target.to_bits());
     bits.push(w.out.peak_overlap.to_bits());
     bits
@@ -173,32 +189,66 @@ fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
         .collect()
 }
 
+/// The vector kernels this processor runs; the others are named as skipped in the test's
+/// output, so that a run on a machine without them cannot be mistaken for a comparison.
+fn vector_kernels() -> Vec<Kernel> {
+    let mut runs = Vec::new();
+    for isa in dem::simd::Isa::ALL {
+        if isa == dem::simd::Isa::Scalar {
+            continue;
+        }
+        match Kernel::new(isa) {
+            Some(k) => runs.push(k),
+            None => eprintln!("skipped: the {isa} kernel (this processor lacks it)"),
+        }
+    }
+    runs
+}
+
 #[test]
-fn the_vector_pass_gives_the_scalar_passs_bits() {
-    let best = Kernel::best();
-    // Without AVX-512 both runs take the scalar pass (and this only checks it is repeatable).
-    eprintln!("best pass on this processor: {}", best.name());
-    // A periodic lattice whose rows reach several chunks ahead, jostled into sliding contacts.
-    let a = bits_after(World::new(lattice(1500, 3, 9)).unwrap(), best, 300);
-    let b = bits_after(
-        World::new(lattice(1500, 3, 9)).unwrap(),
-        Kernel::scalar(),
-        300,
-    );
-    assert!(a == b, "lattice: the passes differ");
-    // Each chunk's largest overlap, where it is and the touching count (the overlap guard's
-    // report), likewise.
-    let mut w = World::new(lattice(1500, 3, 9)).unwrap();
-    Pipeline::new().prepare(&mut w).unwrap();
-    let a = pass_stats(w.clone(), best);
-    assert!(a.iter().all(|s| s.2 > 0), "every chunk touches");
-    assert_eq!(a, pass_stats(w, Kernel::scalar()));
-    // A column striking the target between frictional side walls.
-    let (pos, jitter) = random_box(1200, 20.0 * D, 150.0 * D, 20.0, 4);
-    let vel: Vec<Vec2> = jitter.iter().map(|u| *u + Vec2::new(0.0, -150.0)).collect();
-    let walls = Lateral::Walls { width: 20.0 * D };
-    let column = || World::new(spec(pos.clone(), vel.clone(), 0.8, 0.7, walls)).unwrap();
-    let a = bits_after(column(), best, 3000);
-    let b = bits_after(column(), Kernel::scalar(), 3000);
-    assert!(a == b, "column: the passes differ");
+fn every_kernel_gives_the_scalar_passs_bits() {
+    let column = || {
+        // A column striking the target between frictional side walls.
+        let (pos, jitter) = random_box(1200, 20.0 * D, 150.0 * D, 20.0, 4);
+        let vel: Vec<Vec2> = jitter.iter().map(|u| *u + Vec2::new(0.0, -150.0)).collect();
+        let walls = Lateral::Walls { width: 20.0 * D };
+        World::new(spec(pos, vel, 0.8, 0.7, walls)).unwrap()
+    };
+    // Periodic lattices jostled into sliding contacts: rows of 60 discs (entries one chunk
+    // ahead) and of 1500 (several chunks ahead), both across the periodic seam.
+    let narrow = || World::new(lattice(60, 40, 5)).unwrap();
+    let wide = || World::new(lattice(1500, 3, 9)).unwrap();
+    let reference = [
+        bits_after(narrow(), Kernel::scalar(), 300, 1),
+        bits_after(wide(), Kernel::scalar(), 300, 1),
+        bits_after(column(), Kernel::scalar(), 3000, 1),
+    ];
+    for kernel in vector_kernels() {
+        for threads in [1, 2, 3] {
+            let name = kernel.name();
+            eprintln!("compared: the {name} kernel on {threads} threads");
+            let got = bits_after(narrow(), kernel, 300, threads);
+            assert!(
+                got == reference[0],
+                "narrow lattice: {name} on {threads} threads differs"
+            );
+            let got = bits_after(wide(), kernel, 300, threads);
+            assert!(
+                got == reference[1],
+                "wide lattice: {name} on {threads} threads differs"
+            );
+            let got = bits_after(column(), kernel, 3000, threads);
+            assert!(
+                got == reference[2],
+                "column: {name} on {threads} threads differs"
+            );
+        }
+        // Each chunk's largest overlap, where it is and the touching count (the overlap
+        // guard's report), likewise.
+        let mut w = wide();
+        Pipeline::new().prepare(&mut w).unwrap();
+        let a = pass_stats(w.clone(), kernel);
+        assert!(a.iter().all(|s| s.2 > 0), "every chunk touches");
+        assert_eq!(a, pass_stats(w, Kernel::scalar()), "{}", kernel.name());
+    }
 }

@@ -104,6 +104,7 @@ pub fn bench_case(which: BenchCase, steps: Option<u64>, sets: &[String]) -> Resu
 /// `sandslug bench`.
 pub fn bench(
     which: BenchCase,
+    kernel: dem::Kernel,
     steps: Option<u64>,
     sets: &[String],
     write_data: Option<PathBuf>,
@@ -123,8 +124,9 @@ pub fn bench(
             path.display()
         );
     }
-    let mut run =
-        Run::with_pipeline(c, &pos, dem::Pipeline::with_clock(clock)).map_err(InputError::Case)?;
+    let mut pipe = dem::Pipeline::with_clock(clock);
+    pipe.kernel = kernel;
+    let mut run = Run::with_pipeline(c, &pos, pipe).map_err(InputError::Case)?;
     let t1 = Instant::now();
     let unit = run.case.diameter / run.case.v0;
     let report_every = 60.0;

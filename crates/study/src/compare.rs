@@ -114,6 +114,7 @@ pub fn compare(
         foam_overlay: false,
         resume: false,
         interrupt: interrupt.clone(),
+        ..RunOptions::default()
     };
     let mut runs = vec![];
     for (m, l) in &variants {

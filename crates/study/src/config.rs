@@ -35,6 +35,9 @@ pub enum InputError {
     /// A value out of range or inconsistent keys.
     #[error("{0}")]
     Case(#[from] CaseError),
+    /// A `--kernel` this processor cannot run, or an unknown one.
+    #[error("--kernel: {0}")]
+    Kernel(#[from] dem::simd::KernelError),
     /// A folder that lacks what a command needs.
     #[error("{path}: {message}")]
     Folder {

@@ -101,10 +101,18 @@ pub struct Driver<'a> {
 
 impl<'a> Driver<'a> {
     /// Set up the run of `loaded` into `out` (created), continued from `out`'s checkpoint when
-    /// `resume`.
-    pub fn new(loaded: &Loaded, out: &'a Path, resume: bool) -> Result<Driver<'a>> {
+    /// `resume`, stepped by `kernel`'s passes.
+    pub fn new(
+        loaded: &Loaded,
+        out: &'a Path,
+        resume: bool,
+        kernel: dem::Kernel,
+    ) -> Result<Driver<'a>> {
         let positions = initial_positions(loaded)?;
-        let run = Run::new(loaded.case.clone(), &positions).map_err(InputError::Case)?;
+        let mut pipe = dem::Pipeline::new();
+        pipe.kernel = kernel;
+        let run =
+            Run::with_pipeline(loaded.case.clone(), &positions, pipe).map_err(InputError::Case)?;
         std::fs::create_dir_all(out)
             .with_context(|| format!("cannot create the output folder {}", out.display()))?;
         let case_toml = toml::to_string(&run.case.file)?;

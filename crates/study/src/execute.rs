@@ -27,6 +27,8 @@ pub struct RunOptions {
     pub resume: bool,
     /// Stops a DEM run (after writing its checkpoint) when raised.
     pub interrupt: Interrupt,
+    /// The engine's passes (the same results with any; `--kernel`).
+    pub kernel: dem::Kernel,
 }
 
 impl Default for RunOptions {
@@ -35,6 +37,7 @@ impl Default for RunOptions {
             foam_overlay: true,
             resume: false,
             interrupt: Interrupt::new(),
+            kernel: dem::Kernel::best(),
         }
     }
 }
@@ -123,7 +126,8 @@ fn execute_dem(
     opts: &RunOptions,
     observer: &mut dyn Observer,
 ) -> Result<RunOutput> {
-    let fin = Driver::new(loaded, out, opts.resume)?.drive(&opts.interrupt, observer)?;
+    let fin =
+        Driver::new(loaded, out, opts.resume, opts.kernel)?.drive(&opts.interrupt, observer)?;
     let summary = fin.run.summary(fin.wall_seconds);
     let c = &fin.run.case;
     let foam_runs = foam_curves(c, opts.foam_overlay);

@@ -306,6 +306,7 @@ pub fn compare(
             foam_overlay: false,
             resume: false,
             interrupt: interrupt.clone(),
+            ..RunOptions::default()
         },
         observer,
     )?;

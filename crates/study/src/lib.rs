@@ -11,6 +11,8 @@
 
 #![forbid(unsafe_code)]
 
+/// The engine's passes, for `--kernel`.
+pub use dem::Kernel;
 pub mod bench;
 pub mod check;
 pub mod checkpoints;

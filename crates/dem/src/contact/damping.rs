@@ -1,6 +1,8 @@
 //! Normal dashpot (Eqs. 2, 4): F = m_eff·γ_n·v_n, no clamping (the force may pull while the
 //! contact opens, exactly as in Eq. 4's derivation and in LAMMPS `hooke`).
 
+use crate::simd::Real;
+
 /// γ_n [1/s] that gives restitution `e` for a contact of stiffness `kn` [N/m] and effective mass
 /// `m_eff` [kg] (Eq. 4): γ_n = sqrt((K_n/m_eff)·4/(1 + (π/ln e)²)); 0 for e = 1.
 pub fn gamma_from_restitution(kn: f64, m_eff: f64, e: f64) -> f64 {
@@ -12,9 +14,9 @@ pub fn gamma_from_restitution(kn: f64, m_eff: f64, e: f64) -> f64 {
 }
 
 /// Dashpot force [N] for the coefficient `damp` = m_eff·γ_n [kg/s] and the normal approach
-/// speed `vn` [m/s] (positive while closing).
+/// speed `vn` [m/s] (positive while closing); one value or a vector of lanes.
 #[inline(always)]
-pub fn dashpot(damp: f64, vn: f64) -> f64 {
+pub fn dashpot<R: Real>(damp: R, vn: R) -> R {
     damp * vn
 }
 

@@ -16,6 +16,7 @@ pub mod tangential;
 
 use crate::error::DemError;
 use crate::math::Vec2;
+use crate::simd::Real;
 
 /// The user-facing description of one contact type, before validation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -112,20 +113,21 @@ impl ContactModel {
         std::f64::consts::PI / wd2.sqrt()
     }
 
-    /// Force on the particle of one contact and its torque, advancing the tangential history.
-    ///
-    /// - `overlap` δ > 0 [m]; call only while in contact (the caller zeroes `xi` on separation).
-    /// - `n`: unit normal from the particle's centre towards the other body.
-    /// - `w`: velocity of the particle's centre relative to the other body's centre (or the
-    ///   wall's velocity) [m/s].
-    /// - `spin`: R(ω_i + ω_j) for a pair, R ω_i for a wall [m/s].
-    /// - `xi`: the contact's accumulated tangential displacement along t = n⊥ [m].
+    /// The law's coefficients, for [`law`].
+    pub fn coeffs(&self) -> Coeffs<f64> {
+        Coeffs {
+            kn: self.kn,
+            damp: self.damp,
+            ks: self.ks,
+            slip: self.slip,
+        }
+    }
+
+    /// Force on the particle of one contact and its torque, advancing the tangential history:
+    /// [`law`] on one contact (see there for the arguments).
     ///
     /// Returns the force on the particle [N] and the torque on it about ẑ [N·m] divided by R,
     /// i.e. the tangential force F_t; torque = R·F_t for both discs of a pair.
-    ///
-    /// Swapping the two discs negates `n` and `w` and leaves `spin`, `xi` and every intermediate
-    /// bit-for-bit unchanged, so the pair forces are exactly equal and opposite.
     #[inline(always)]
     pub fn force(
         &self,
@@ -136,11 +138,76 @@ impl ContactModel {
         dt: f64,
         xi: &mut f64,
     ) -> (Vec2, f64) {
-        let vn = w.dot(n);
-        let f_n = normal::hooke(self.kn, overlap) + damping::dashpot(self.damp, vn);
-        let t = n.perp();
-        let vt = w.dot(t) + spin;
-        let f_t = tangential::spring_coulomb(self.ks, self.slip, f_n, vt * dt, xi);
-        (t * f_t - n * f_n, f_t)
+        let c = law(
+            &self.coeffs(),
+            overlap,
+            (n.x, n.y),
+            (w.x, w.y),
+            spin,
+            dt,
+            xi,
+        );
+        (Vec2::new(c.fx, c.fy), c.ft)
+    }
+}
+
+/// A contact type's coefficients as the law takes them: one value each, or one per lane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coeffs<R> {
+    /// Normal stiffness K_n [N/m].
+    pub kn: R,
+    /// m_eff·γ_n [kg/s].
+    pub damp: R,
+    /// Tangential stiffness K_s [N/m].
+    pub ks: R,
+    /// μ/K_s [m/N] (+∞ for K_s = 0).
+    pub slip: R,
+}
+
+/// One contact's outcome.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact<R> {
+    /// Force on the particle along x1 [N].
+    pub fx: R,
+    /// Force on the particle along x2 [N].
+    pub fy: R,
+    /// Tangential force F_t along t = n⊥ [N] (the torque on the particle over R).
+    pub ft: R,
+}
+
+/// The contact law (Eqs. 1–5), the sub-models in their fixed order, written once for one
+/// contact (`R = f64`, [`ContactModel::force`]) and for a vector of contacts (the vector pair
+/// passes instantiate it over their lane type):
+///
+/// - `overlap` δ > 0 [m]; call only while in contact (the caller zeroes `xi` on separation).
+/// - `n` = (n1, n2): unit normal from the particle's centre towards the other body.
+/// - `w`: velocity of the particle's centre relative to the other body's centre (or the
+///   wall's velocity) [m/s].
+/// - `spin`: R(ω_i + ω_j) for a pair, R ω_i for a wall [m/s].
+/// - `xi`: the contact's accumulated tangential displacement along t = n⊥ [m], advanced.
+///
+/// Swapping the two discs negates `n` and `w` and leaves `spin`, `xi` and every intermediate
+/// bit-for-bit unchanged, so the pair forces are exactly equal and opposite.
+#[inline(always)]
+pub fn law<R: Real>(
+    c: &Coeffs<R>,
+    overlap: R,
+    n: (R, R),
+    w: (R, R),
+    spin: R,
+    dt: R,
+    xi: &mut R,
+) -> Contact<R> {
+    let vn = w.0 * n.0 + w.1 * n.1;
+    let f_n = normal::hooke(c.kn, overlap) + damping::dashpot(c.damp, vn);
+    // t = n⊥ = (−n2, n1).
+    let t = (-n.1, n.0);
+    let vt = (w.0 * t.0 + w.1 * t.1) + spin;
+    let f_t = tangential::spring_coulomb(c.ks, c.slip, f_n, vt * dt, xi);
+    // F = t F_t − n F_n.
+    Contact {
+        fx: t.0 * f_t - n.0 * f_n,
+        fy: t.1 * f_t - n.1 * f_n,
+        ft: f_t,
     }
 }

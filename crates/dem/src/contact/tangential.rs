@@ -1,5 +1,7 @@
 //! Tangential spring with Coulomb cap (Eq. 3), one scalar of history per contact.
 
+use crate::simd::Real;
+
 /// Advance the tangential displacement `xi` [m] by `dxi` [m] and return the tangential force on
 /// the particle along t [N]: F_t = −K_s·ξ, capped at |F_t| ≤ μ|F_n|. When the trial force
 /// exceeds the cap the stored displacement is brought back to the cap, |K_s ξ| = μ|F_n|
@@ -7,15 +9,13 @@
 /// force is zero and ξ only accumulates). This equals LAMMPS's rescaling of the history by
 /// μ|F_n|/|K_s ξ| in exact arithmetic, without its division and without a branch: the two
 /// selects compile to a min and a max, so a contact switching between sticking and sliding
-/// costs no mispredicted jump.
+/// costs no mispredicted jump. One value or a vector of lanes.
 #[inline(always)]
-pub fn spring_coulomb(ks: f64, slip: f64, f_n: f64, dxi: f64, xi: &mut f64) -> f64 {
+pub fn spring_coulomb<R: Real>(ks: R, slip: R, f_n: R, dxi: R, xi: &mut R) -> R {
     let bound = slip * f_n.abs();
-    let mut x = *xi + dxi;
     // Selects, not f64::min/max (whose NaN handling costs more instructions): a NaN bound
     // (K_s = 0 with F_n = 0) leaves ξ as it is.
-    x = if x > bound { bound } else { x };
-    x = if x < -bound { -bound } else { x };
+    let x = (*xi + dxi).cap_above(bound).cap_below(-bound);
     *xi = x;
     -ks * x
 }

@@ -1,16 +1,17 @@
 //! Velocity Verlet for translation and spin (the paper's Newmark-β with β = ½): a half kick and a
 //! drift before the force evaluation, a half kick after it.
 //!
-//! On x86-64 processors with AVX-512F the first half step runs eight discs at a time
-//! (`avx512.rs`, the same bits; [`crate::simd::Kernel`] says which runs).
+//! The first half step is written once over a lane type (`vector.rs`): the scalar kernel runs
+//! it one disc at a time, a vector kernel ([`crate::simd::Kernel`]) a vector of discs at a time
+//! and the remainder one at a time, with the same bits.
 
-#[cfg(target_arch = "x86_64")]
-mod avx512;
+mod vector;
 
 use crate::neighbor::CHUNK;
 use crate::particles::Particles;
-use crate::simd::Kernel;
+use crate::simd::{Isa, Kernel};
 use crate::team::{self, Cuts, Strided};
+use vector::Chunk;
 
 /// Per-chunk outcome of the first half step.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,7 +97,7 @@ fn widen(b: [f64; 4], d: [f64; 4]) -> [f64; 4] {
 
 /// The running outcome of a chunk's first half step: the two boxes, the largest quiet squared
 /// displacement, and whether a disc crossed the frontier or went non-finite.
-struct Lanes {
+pub(crate) struct Running {
     all: [f64; 4],
     quiet: [f64; 4],
     quiet_d2: f64,
@@ -104,9 +105,9 @@ struct Lanes {
     bad: bool,
 }
 
-impl Lanes {
+impl Running {
     /// Nothing seen yet.
-    const EMPTY: Lanes = Lanes {
+    const EMPTY: Running = Running {
         all: EMPTY_BOX,
         quiet: EMPTY_BOX,
         quiet_d2: 0.0,
@@ -206,73 +207,27 @@ pub fn kick_drift(
     );
     let chunk = |total: &mut DriftStat, c: usize, (x, y, vx, vy, om): Kin| {
         let lo = c * CHUNK;
-        // Every slice of one length, so that no access in the loop needs a bounds check.
         let len = x.len();
-        let (y, vx, vy, om) = (
-            &mut y[..len],
-            &mut vx[..len],
-            &mut vy[..len],
-            &mut om[..len],
-        );
-        let (fx, fy, tq) = (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]);
-        let (xr, yr) = (&x_ref[lo..lo + len], &y_ref[lo..lo + len]);
-        let fz = &frozen[lo..lo + len];
-        let mb = &mobile[lo..lo + len];
-        let mut acc = Lanes::EMPTY;
-        // The vector loop takes the whole vectors of eight discs, the scalar one the rest.
-        let from = match kernel.token() {
-            #[cfg(target_arch = "x86_64")]
-            Some(token) => {
-                let mut c = avx512::Chunk {
-                    x: &mut x[..],
-                    y: &mut y[..],
-                    vx: &mut vx[..],
-                    vy: &mut vy[..],
-                    om: &mut om[..],
-                    fx,
-                    fy,
-                    tq,
-                    xr,
-                    yr,
-                    fz,
-                    mb,
-                };
-                avx512::kick_drift(token, &mut c, (half_dt_m, half_dt_i, dt), &fr, &mut acc)
-            }
-            _ => 0,
+        let mut c = vector::Chunk {
+            x,
+            y,
+            vx,
+            vy,
+            om,
+            fx: &fx[lo..lo + len],
+            fy: &fy[lo..lo + len],
+            tq: &tq[lo..lo + len],
+            xr: &x_ref[lo..lo + len],
+            yr: &y_ref[lo..lo + len],
+            fz: &frozen[lo..lo + len],
+            mb: &mobile[lo..lo + len],
         };
-        // Without a branch per disc: frozen discs widen no box (±∞ instead of their
-        // displacement), mobile ones not the quiet box; min and max as plain comparisons (a
-        // NaN displacement is reported below, whatever the boxes hold).
-        let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
-        for k in from..x.len() {
-            vx[k] += half_dt_m * fx[k];
-            vy[k] += half_dt_m * fy[k];
-            om[k] += half_dt_i * tq[k];
-            x[k] += dt * vx[k];
-            y[k] += dt * vy[k];
-            let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
-            let d2 = dx * dx + dy * dy;
-            // NaN fails every comparison; ±inf fails `is_finite`.
-            acc.bad |= !d2.is_finite();
-            let (ex, ey) = (dx - fr.shift.0, dy - fr.shift.1);
-            // Discs within D of the frontier are untouched and fly with the frozen ones: they
-            // may not deviate beyond round-off. The others may stray up to their clearance.
-            let clearance = fr.y_star - yr[k] - fr.reach;
-            let e2 = ex * ex + ey * ey;
-            acc.frontier |=
-                !fz[k] & (e2 > fr.tol2) & ((clearance <= 0.0) | (e2 >= clearance * clearance));
-            let d = if fz[k] {
-                [inf, ninf, inf, ninf]
-            } else {
-                [dx, dx, dy, dy]
-            };
-            let q = if mb[k] { [inf, ninf, inf, ninf] } else { d };
-            let q2 = if mb[k] | fz[k] { 0.0 } else { d2 };
-            acc.widen(d, q, q2);
-        }
+        let len = c.len();
+        let mut acc = Running::EMPTY;
+        drift_chunk(kernel, &mut c, (half_dt_m, half_dt_i, dt), &fr, &mut acc);
+        let Chunk { x, xr, y, yr, .. } = c;
         let non_finite = if acc.bad {
-            (0..x.len())
+            (0..len)
                 .find(|&k| {
                     let (dx, dy) = (x[k] - xr[k], y[k] - yr[k]);
                     !(dx * dx + dy * dy).is_finite()
@@ -293,6 +248,45 @@ pub fn kick_drift(
         );
     };
     team::run_homed_fold(parts, homes, DriftStat::default, chunk, merge)
+}
+
+/// Kick and drift one chunk's discs with `kernel`: the vector loop over the whole vectors, the
+/// scalar one over the rest.
+#[inline(always)]
+fn drift_chunk(
+    kernel: Kernel,
+    c: &mut Chunk,
+    steps: (f64, f64, f64),
+    fr: &Frontier,
+    acc: &mut Running,
+) {
+    let len = c.len();
+    let whole = |lanes: usize| len / lanes * lanes;
+    // A `Kernel` of an instruction set exists only where the processor runs it
+    // (`Kernel::new` checks); each range is whole vectors within `len`.
+    let from = match kernel.isa() {
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => {
+            // SAFETY: the kernel proves AVX2; the range as above.
+            unsafe { vector::isa::avx2(c, (0, whole(4)), steps, fr, acc) };
+            whole(4)
+        }
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => {
+            // SAFETY: the kernel proves AVX-512F; the range as above.
+            unsafe { vector::isa::avx512(c, (0, whole(8)), steps, fr, acc) };
+            whole(8)
+        }
+        #[cfg(target_arch = "aarch64")]
+        Isa::Neon => {
+            // SAFETY: the kernel proves NEON; the range as above.
+            unsafe { vector::isa::neon(c, (0, whole(2)), steps, fr, acc) };
+            whole(2)
+        }
+        _ => 0,
+    };
+    // SAFETY: f64's lanes need no instruction beyond the base set; the range lies within `len`.
+    unsafe { vector::run::<f64>(c, (from, len), steps, fr, acc) };
 }
 
 /// The outcome of two runs of discs together (min, max, or and first index: the same whatever

@@ -12,21 +12,20 @@
 //! colour order, then the disc's own unit in index order), the same bits on any number of
 //! threads.
 //!
-//! On x86-64 processors with AVX-512F the rows of every chunk go through a vector pass
-//! (`avx512.rs`) that screens eight entries at a time, evaluates the law on the touching ones
-//! only and gives the same bits; the [`crate::simd::Kernel`] says which pass runs.
+//! With a vector kernel ([`crate::simd::Kernel`]: AVX2, AVX-512F, NEON) the rows of every chunk
+//! go through the vector pass (`vector.rs`), which screens a vector of entries at a time,
+//! evaluates the law on the touching ones only and gives the same bits.
 //!
 //! The chunks of each colour are shared among the threads by [`crate::team::run_homed`]: each
 //! thread takes the groups whose writer unit lies in its run of the step's cuts first.
 
-#[cfg(target_arch = "x86_64")]
-mod avx512;
+mod vector;
 
 use crate::contact::ContactModel;
 use crate::math::Vec2;
 use crate::neighbor::{min_image, ListChunk, CHUNK};
 use crate::particles::Particles;
-use crate::simd::Kernel;
+use crate::simd::{Isa, Kernel};
 use crate::team::{self, Cuts, Parts, Strided};
 
 /// Per-chunk outcome of the pair pass.
@@ -130,13 +129,8 @@ pub fn pair_forces(
                 let kin = (x, y, vx, vy, omega);
                 let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
                 let geo = (diameter, period, dt);
-                *stat = match kernel.token() {
-                    #[cfg(target_arch = "x86_64")]
-                    Some(token) => {
-                        avx512::chunk_pass(token, list, base, gbase, n, kin, shares, model, geo)
-                    }
-                    _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
-                };
+                let args = (list, base, gbase, n, kin, shares, model, geo);
+                *stat = chunk_pass_with(kernel, args);
             }
         });
     }
@@ -153,7 +147,7 @@ pub fn chunk_costs<'a>(
     n: usize,
 ) -> impl Iterator<Item = f64> + Clone + 'a {
     let nchunks = n.div_ceil(CHUNK).min(lists.len());
-    let vector = kernel.token().is_some();
+    let vector = kernel.isa() != Isa::Scalar;
     lists[..nchunks].iter().enumerate().map(move |(c, list)| {
         let discs = (n - c * CHUNK).min(CHUNK) as f64;
         let entries = list.nbr.len();
@@ -184,6 +178,46 @@ fn colouring(lists: &[ListChunk]) -> (usize, usize) {
         .max()
         .unwrap_or(0);
     (unit, 1 + beyond.div_ceil(unit))
+}
+
+/// The arguments of a chunk's pass.
+type ChunkArgs<'a, 'b> = (
+    &'a mut ListChunk,
+    usize,
+    usize,
+    usize,
+    Kinematics<'b>,
+    Shares<'b>,
+    &'a ContactModel,
+    (f64, Option<f64>, f64),
+);
+
+/// One chunk's pass with `kernel`'s instructions.
+#[inline(always)]
+fn chunk_pass_with(
+    kernel: Kernel,
+    (list, base, gbase, n, kin, shares, model, geo): ChunkArgs,
+) -> PairStat {
+    // A `Kernel` of an instruction set exists only where the processor runs it
+    // (`Kernel::new` checks), which is the vector passes' one requirement.
+    match kernel.isa() {
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => {
+            // SAFETY: the kernel proves AVX2 (above).
+            unsafe { vector::isa::avx2(list, base, gbase, n, kin, shares, model, geo) }
+        }
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => {
+            // SAFETY: the kernel proves AVX-512F (above).
+            unsafe { vector::isa::avx512(list, base, gbase, n, kin, shares, model, geo) }
+        }
+        #[cfg(target_arch = "aarch64")]
+        Isa::Neon => {
+            // SAFETY: the kernel proves NEON (above).
+            unsafe { vector::isa::neon(list, base, gbase, n, kin, shares, model, geo) }
+        }
+        _ => chunk_pass(list, base, gbase, n, kin, shares, model, geo),
+    }
 }
 
 /// x, y, v_x, v_y, ω of every disc.

@@ -273,6 +273,8 @@ pub struct PaperCommand<'a> {
     pub threads: Option<usize>,
     /// Validate every run of the figures and print their number and cost; run nothing.
     pub dry_run: bool,
+    /// The engine's passes (`--kernel`; the same results with any).
+    pub kernel: dem::Kernel,
     /// Stops the runs when raised.
     pub interrupt: Interrupt,
 }
@@ -323,12 +325,13 @@ pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
     // Many small runs: by default one point per core.
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = threads.unwrap_or(cores);
-    let opts = Options::new(
+    let mut opts = Options::new(
         Some(jobs.unwrap_or(threads)),
         Some(threads),
         None,
         cmd.interrupt.clone(),
     );
+    opts.kernel = cmd.kernel;
     std::fs::create_dir_all(&out)
         .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", out.display()))?;
     let console = start_console(&out.join("paper.log"));

@@ -37,10 +37,12 @@ pub struct Options {
     pub limit: Option<usize>,
     /// Stops the running points (after their checkpoints) and the sweep when raised.
     pub interrupt: Interrupt,
+    /// The engine's passes (`--kernel`; the same results with any).
+    pub kernel: dem::Kernel,
 }
 
 impl Options {
-    /// `jobs` and `threads` with defaults (1 job, every core).
+    /// `jobs` and `threads` with defaults (1 job, every core), the fastest kernel.
     pub fn new(
         jobs: Option<usize>,
         threads: Option<usize>,
@@ -55,6 +57,7 @@ impl Options {
             threads,
             limit,
             interrupt,
+            kernel: dem::Kernel::best(),
         }
     }
 }
@@ -112,7 +115,12 @@ pub fn finished(dir: &Path, p: &Point) -> Option<Ordered> {
 
 /// Run one point into `DIR/points/.partial-<name>` (continuing from its checkpoint when it has
 /// one) and rename it into place.
-pub(super) fn run_point(dir: &Path, p: &Point, interrupt: &Interrupt) -> Result<Ordered> {
+pub(super) fn run_point(
+    dir: &Path,
+    p: &Point,
+    interrupt: &Interrupt,
+    kernel: dem::Kernel,
+) -> Result<Ordered> {
     let pd = points_dir(dir);
     let final_dir = pd.join(&p.dir_name);
     let partial = pd.join(format!(".partial-{}", p.dir_name));
@@ -128,6 +136,7 @@ pub(super) fn run_point(dir: &Path, p: &Point, interrupt: &Interrupt) -> Result<
         foam_overlay: false,
         resume,
         interrupt: interrupt.clone(),
+        kernel,
     };
     if let Err(e) = execute_with(&p.loaded, &partial, &opts, &mut Quiet) {
         // A checkpoint left by a run of another case (the sweep file changed since), or a

@@ -201,6 +201,8 @@ pub struct SweepCommand<'a> {
     pub limit: Option<usize>,
     /// Validate and list the points; run nothing.
     pub dry_run: bool,
+    /// The engine's passes (`--kernel`; the same results with any).
+    pub kernel: dem::Kernel,
     /// Stops the sweep when raised.
     pub interrupt: Interrupt,
 }
@@ -254,7 +256,8 @@ pub fn command(cmd: &SweepCommand, start_console: StartConsole) -> Result<()> {
                 .unwrap_or("sweep".into()),
         )
     });
-    let opts = Options::new(jobs, threads, limit, cmd.interrupt.clone());
+    let mut opts = Options::new(jobs, threads, limit, cmd.interrupt.clone());
+    opts.kernel = cmd.kernel;
     std::fs::create_dir_all(&dir)
         .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", dir.display()))?;
     let console = start_console(&dir.join("sweep.log"));

@@ -150,7 +150,14 @@ impl Batch<'_> {
             let idx = self.todo[k];
             shared.lock().running += 1;
             let t0 = Instant::now();
-            let res = pool.install(|| run_point(self.dir, &self.points[idx], &self.opts.interrupt));
+            let res = pool.install(|| {
+                run_point(
+                    self.dir,
+                    &self.points[idx],
+                    &self.opts.interrupt,
+                    self.opts.kernel,
+                )
+            });
             self.record(shared, idx, res, t0.elapsed().as_secs_f64());
         }
     }
