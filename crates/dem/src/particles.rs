@@ -84,7 +84,62 @@ pub struct Particles {
     pub n_local: usize,
 }
 
+/// The per-disc arrays of discs `0..n`, each borrowed on its own: the one view of the store the
+/// step's passes take. A pass hands the arrays it writes to the team as chunked parts (the
+/// crate's `chunked!`) and reads the others whole.
+pub struct Columns<'a> {
+    /// x1, x2 positions [m].
+    pub x: &'a mut [f64],
+    /// x2 positions [m].
+    pub y: &'a mut [f64],
+    /// x1 velocities [m/s].
+    pub vx: &'a mut [f64],
+    /// x2 velocities [m/s].
+    pub vy: &'a mut [f64],
+    /// Spins [rad/s].
+    pub omega: &'a mut [f64],
+    /// x1 forces [N].
+    pub fx: &'a mut [f64],
+    /// x2 forces [N].
+    pub fy: &'a mut [f64],
+    /// Torques [N·m].
+    pub tq: &'a mut [f64],
+    /// Wall contact histories [m].
+    pub wall_xi: &'a mut [[f64; N_WALLS]],
+    /// Free-flight flags.
+    pub untouched: &'a mut [bool],
+    /// Frozen flags.
+    pub frozen: &'a [bool],
+    /// Mobile flags.
+    pub mobile: &'a [bool],
+    /// Positions at the last rebuild [m].
+    pub x_ref: &'a [f64],
+    /// x2 positions at the last rebuild [m].
+    pub y_ref: &'a [f64],
+}
+
 impl Particles {
+    /// The arrays of discs `0..n` (at most the owned ones), each borrowed on its own.
+    pub fn columns(&mut self, n: usize) -> Columns<'_> {
+        let n = n.min(self.n_local);
+        Columns {
+            x: &mut self.x[..n],
+            y: &mut self.y[..n],
+            vx: &mut self.vx[..n],
+            vy: &mut self.vy[..n],
+            omega: &mut self.omega[..n],
+            fx: &mut self.fx[..n],
+            fy: &mut self.fy[..n],
+            tq: &mut self.tq[..n],
+            wall_xi: &mut self.wall_xi[..n],
+            untouched: &mut self.untouched[..n],
+            frozen: &self.frozen[..n],
+            mobile: &self.mobile[..n],
+            x_ref: &self.x_ref[..n],
+            y_ref: &self.y_ref[..n],
+        }
+    }
+
     /// A store of owned discs at the given positions and velocities, ids 0..n, no spin.
     pub fn new(pos: &[Vec2], vel: &[Vec2]) -> Self {
         let n = pos.len();

@@ -6,9 +6,9 @@ use crate::error::DemError;
 use crate::integrate;
 use crate::neighbor::CHUNK;
 use crate::pairs::{chunk_costs, pair_forces, PairStat};
-use crate::particles::Particles;
+use crate::particles::{Columns, Particles};
 use crate::simd::Kernel;
-use crate::team::{self, Cuts, Strided};
+use crate::team::{self, chunked, Cuts};
 use crate::world::World;
 
 /// Scratch buffers of the step; holds no simulation state.
@@ -347,7 +347,7 @@ impl Pipeline {
         let (pass, pushes) = w.walls.pass(active, &w.target, radius, w.params.dt);
         let p = &mut w.particles;
         let cover = pass.cover.min(p.n_local);
-        let Particles {
+        let Columns {
             x,
             y,
             vx,
@@ -359,21 +359,13 @@ impl Pipeline {
             wall_xi,
             untouched,
             ..
-        } = p;
-        let (x, y) = (&x[..], &y[..]);
+        } = p.columns(cover);
+        let (x, y) = (&*x, &*y);
         let parts = (
-            (
-                Strided::chunks(&mut vx[..cover], CHUNK),
-                Strided::chunks(&mut vy[..cover], CHUNK),
-                Strided::chunks(&mut omega[..cover], CHUNK),
-            ),
-            (
-                Strided::chunks(&mut fx[..cover], CHUNK),
-                Strided::chunks(&mut fy[..cover], CHUNK),
-                Strided::chunks(&mut tq[..cover], CHUNK),
-            ),
-            Strided::chunks(&mut wall_xi[..cover], CHUNK),
-            Strided::chunks(&mut untouched[..cover], CHUNK),
+            chunked!(CHUNK; vx, vy, omega),
+            chunked!(CHUNK; fx, fy, tq),
+            chunked!(CHUNK; wall_xi),
+            chunked!(CHUNK; untouched),
             pushes,
         );
         let found = team::run_homed_fold(

@@ -8,9 +8,9 @@
 mod vector;
 
 use crate::neighbor::CHUNK;
-use crate::particles::Particles;
+use crate::particles::{Columns, Particles};
 use crate::simd::{Isa, Kernel};
-use crate::team::{self, Cuts, Strided};
+use crate::team::{self, chunked, Cuts};
 use vector::Chunk;
 
 /// Per-chunk outcome of the first half step.
@@ -170,8 +170,7 @@ pub fn kick_drift(
     dt: f64,
     fr: Frontier,
 ) -> DriftStat {
-    let n = n.min(p.n_local);
-    let Particles {
+    let Columns {
         x,
         y,
         vx,
@@ -185,18 +184,11 @@ pub fn kick_drift(
         frozen,
         mobile,
         ..
-    } = p;
-    let nchunks = n.div_ceil(CHUNK);
-    let parts = (
-        Strided::chunks(&mut x[..n], CHUNK),
-        Strided::chunks(&mut y[..n], CHUNK),
-        Strided::chunks(&mut vx[..n], CHUNK),
-        Strided::chunks(&mut vy[..n], CHUNK),
-        Strided::chunks(&mut omega[..n], CHUNK),
-    );
+    } = p.columns(n);
+    let nchunks = x.len().div_ceil(CHUNK);
+    let parts = chunked!(CHUNK; x, y, vx, vy, omega);
     let homes = cuts.homes(nchunks);
-    let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
-    let (x_ref, y_ref, frozen, mobile) = (&x_ref[..], &y_ref[..], &frozen[..], &mobile[..]);
+    let (fx, fy, tq) = (&*fx, &*fy, &*tq);
     /// One chunk's five position and velocity arrays.
     type Kin<'a> = (
         &'a mut [f64],
@@ -307,8 +299,7 @@ fn merge(a: DriftStat, b: DriftStat) -> DriftStat {
 /// Second half kick: v += ½Δt·F/m, ω += ½Δt·τ/I, for discs `0..n`, each member of the team
 /// its discs of `cuts`.
 pub fn kick(p: &mut Particles, n: usize, cuts: &Cuts, half_dt_m: f64, half_dt_i: f64) {
-    let n = n.min(p.n_local);
-    let Particles {
+    let Columns {
         vx,
         vy,
         omega,
@@ -316,14 +307,10 @@ pub fn kick(p: &mut Particles, n: usize, cuts: &Cuts, half_dt_m: f64, half_dt_i:
         fy,
         tq,
         ..
-    } = p;
-    let nchunks = n.div_ceil(CHUNK);
-    let parts = (
-        Strided::chunks(&mut vx[..n], CHUNK),
-        Strided::chunks(&mut vy[..n], CHUNK),
-        Strided::chunks(&mut omega[..n], CHUNK),
-    );
-    let (fx, fy, tq) = (&fx[..], &fy[..], &tq[..]);
+    } = p.columns(n);
+    let nchunks = vx.len().div_ceil(CHUNK);
+    let parts = chunked!(CHUNK; vx, vy, omega);
+    let (fx, fy, tq) = (&*fx, &*fy, &*tq);
     team::run_homed(parts, cuts.homes(nchunks), |c, (vx, vy, om)| {
         let (lo, len) = (c * CHUNK, vx.len());
         kick_chunk(

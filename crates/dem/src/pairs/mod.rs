@@ -24,7 +24,7 @@ mod vector;
 use crate::contact::ContactModel;
 use crate::math::Vec2;
 use crate::neighbor::{min_image, ListChunk, CHUNK};
-use crate::particles::Particles;
+use crate::particles::{Columns, Particles};
 use crate::simd::{Isa, Kernel};
 use crate::team::{self, Cuts, Parts, Strided};
 
@@ -66,7 +66,7 @@ pub fn pair_forces(
     let unit_len = unit * CHUNK;
     let span = colours * unit_len;
     let nunits = nchunks.div_ceil(unit);
-    let Particles {
+    let Columns {
         x,
         y,
         vx,
@@ -77,8 +77,8 @@ pub fn pair_forces(
         tq,
         untouched,
         ..
-    } = p;
-    let (x, y, vx, vy, omega) = (&x[..], &y[..], &vx[..], &vy[..], &omega[..]);
+    } = p.columns(n);
+    let (x, y, vx, vy, omega) = (&*x, &*y, &*vx, &*vy, &*omega);
     for colour in 0..colours.min(nunits) {
         // Group g holds unit u = colour + g·colours (the writer) and the units it reaches: its
         // shares are discs lo + g·span .. lo + (g + 1)·span, lo the unit's first disc.
@@ -109,10 +109,10 @@ pub fn pair_forces(
         let parts = (
             Strided::new(&mut lists[..nchunks], from, stride, unit),
             Strided::new(&mut stats[..nchunks], from, stride, unit),
-            Strided::new(&mut fx[..n], lo, span, span),
-            Strided::new(&mut fy[..n], lo, span, span),
-            Strided::new(&mut tq[..n], lo, span, span),
-            Strided::new(&mut untouched[..n], lo, span, span),
+            Strided::new(&mut *fx, lo, span, span),
+            Strided::new(&mut *fy, lo, span, span),
+            Strided::new(&mut *tq, lo, span, span),
+            Strided::new(&mut *untouched, lo, span, span),
         );
         debug_assert_eq!(parts.count(), ngroups);
         team::run_homed(parts, homes, |g, (lists, stats, fx, fy, tq, untouched)| {

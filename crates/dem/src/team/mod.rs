@@ -19,7 +19,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 mod parts;
 mod signal;
 
-pub(crate) use parts::{Each, Parts, Runs, Strided};
+pub(crate) use parts::{chunked, Each, Parts, Runs, Strided};
 use signal::Bell;
 
 /// A task as the members see it: member t calls it with t.

@@ -237,3 +237,12 @@ mod tests {
         let _ = Strided::new(&mut v, 0, 2, 3);
     }
 }
+
+/// The team's parts for runs of `len` elements of each array, in a tuple:
+/// `chunked!(len; a, b)` is `(Strided::chunks(a, len), Strided::chunks(b, len))`.
+macro_rules! chunked {
+    ($len:expr; $($a:expr),+ $(,)?) => {
+        ($($crate::team::Strided::chunks($a, $len)),+)
+    };
+}
+pub(crate) use chunked;
