@@ -179,6 +179,15 @@ tuple_parts!(A 0, B 1, C 2, D 3);
 tuple_parts!(A 0, B 1, C 2, D 3, E 4);
 tuple_parts!(A 0, B 1, C 2, D 3, E 4, F 5);
 
+/// The team's parts for runs of `len` elements of each array, in a tuple:
+/// `chunked!(len; a, b)` is `(Strided::chunks(a, len), Strided::chunks(b, len))`.
+macro_rules! chunked {
+    ($len:expr; $($a:expr),+ $(,)?) => {
+        ($($crate::team::Strided::chunks($a, $len)),+)
+    };
+}
+pub(crate) use chunked;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,12 +246,3 @@ mod tests {
         let _ = Strided::new(&mut v, 0, 2, 3);
     }
 }
-
-/// The team's parts for runs of `len` elements of each array, in a tuple:
-/// `chunked!(len; a, b)` is `(Strided::chunks(a, len), Strided::chunks(b, len))`.
-macro_rules! chunked {
-    ($len:expr; $($a:expr),+ $(,)?) => {
-        ($($crate::team::Strided::chunks($a, $len)),+)
-    };
-}
-pub(crate) use chunked;

@@ -33,6 +33,8 @@ pub struct Claim {
     pub id: &'static str,
     /// Figure it was checked on.
     pub figure: String,
+    /// What it rests on: scale, width and side walls of the figure's runs.
+    pub basis: String,
     /// What is checked, in words.
     pub check: String,
     /// What the runs gave.
@@ -41,6 +43,9 @@ pub struct Claim {
     pub paper: String,
     /// The criterion.
     pub tolerance: String,
+    /// Where the tolerance comes from: the paper's words or figure, its own model, or measured
+    /// scatter.
+    pub reason: String,
     /// Holds, does not hold, or could not be evaluated (`None`: a run is missing).
     pub holds: Option<bool>,
 }
@@ -58,12 +63,20 @@ impl Claim {
         Claim {
             id,
             figure: String::new(),
+            basis: String::new(),
             check: check.into(),
             measured: measured.into(),
             paper: paper.into(),
             tolerance: tolerance.into(),
+            reason: String::new(),
             holds,
         }
+    }
+
+    /// The same check with the reason for its tolerance.
+    pub fn because(mut self, reason: impl Into<String>) -> Claim {
+        self.reason = reason.into();
+        self
     }
 
     /// "holds", "does not hold" or "not evaluated".
@@ -181,24 +194,29 @@ fn md(s: &str) -> String {
 pub fn table_md(claims: &[Claim], with_figure: bool) -> String {
     let mut s = String::new();
     if with_figure {
-        s.push_str("| claim | figure | check | measured (this run) | paper says | tolerance | verdict |\n| --- | --- | --- | --- | --- | --- | --- |\n");
+        s.push_str("| claim | figure | runs | check | measured (this run) | paper says | tolerance | why this tolerance | verdict |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     } else {
-        s.push_str("| claim | check | measured (this run) | paper says | tolerance | verdict |\n| --- | --- | --- | --- | --- | --- |\n");
+        s.push_str("| claim | check | measured (this run) | paper says | tolerance | why this tolerance | verdict |\n| --- | --- | --- | --- | --- | --- | --- |\n");
     }
     for c in claims {
         let fig = if with_figure {
-            format!(" {} |", md(&c.figure))
+            format!(" {} | {} |", md(&c.figure), md(&c.basis))
         } else {
             String::new()
         };
         let _ = writeln!(
             s,
-            "| {} |{fig} {} | {} | {} | {} | **{}** |",
+            "| {} |{fig} {} | {} | {} | {} | {} | **{}** |",
             c.id,
             md(&c.check),
             md(&c.measured),
             md(&c.paper),
             md(&c.tolerance),
+            if c.reason.is_empty() {
+                "—".to_string()
+            } else {
+                md(&c.reason)
+            },
             c.verdict()
         );
     }

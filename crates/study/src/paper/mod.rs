@@ -164,8 +164,10 @@ fn run_figure(ctx: &mut Ctx, fig: &str) -> Report {
             bail!("internal: Fig. {fig} used the sweeps {asked:?}, not {listed:?}");
         }
         o.runs = figs::sweeps_of(fig, &ctx.z);
+        let basis = ctx.z.basis(figs::problem_of(fig));
         for c in &mut o.claims {
             c.figure = fig.to_string();
+            c.basis = basis.clone();
         }
         let md = claims::claims_md(
             fig,
@@ -389,6 +391,21 @@ pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
         if let Err(e) = &r.out {
             bail!("Fig. {}: {e:#}", r.fig);
         }
+    }
+    // A check without its inputs is no verdict: the command fails, naming each one.
+    let missing: Vec<String> = reports
+        .iter()
+        .filter_map(|r| r.out.as_ref().ok())
+        .flat_map(|o| &o.claims)
+        .filter(|c| c.holds.is_none())
+        .map(|c| format!("{} (Fig. {}): {}", c.id, c.figure, c.check))
+        .collect();
+    if !missing.is_empty() {
+        bail!(
+            "{} checks could not be evaluated (a run is missing or gave no finite value):\n  {}",
+            missing.len(),
+            missing.join("\n  ")
+        );
     }
     Ok(())
 }

@@ -217,6 +217,30 @@ impl Sizes {
         }
     }
 
+    /// What a figure's checks rest on, for each row of the claims tables: the scale, the width
+    /// and the side walls of problem `p` ("A", "B"; "C" has no side walls).
+    pub fn basis(&self, p: &str) -> String {
+        match p {
+            "A" => format!(
+                "{}, W = {} D, {}",
+                self.scale.name(),
+                self.a_width,
+                self.walls()
+            ),
+            "B" => format!(
+                "{}, W = {} D, {}",
+                self.scale.name(),
+                self.b_width,
+                self.walls()
+            ),
+            _ => format!(
+                "{}, unconstrained column of area {} D², no side walls",
+                self.scale.name(),
+                self.c_area
+            ),
+        }
+    }
+
     /// One-line caption of a PNG for problem `p` ("A", "B", "C").
     pub fn short(&self, p: &str) -> String {
         match p {

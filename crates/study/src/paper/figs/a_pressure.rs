@@ -3,7 +3,7 @@
 
 use super::common::{
     all_finite, dashed, dev_claim, fig, first_columns, line, list, markers, max_dev, mean, near,
-    one, spread, INF,
+    one, spread, Worst, INF,
 };
 use crate::paper::claims::{g, pct, rel, slope, Claim};
 use crate::paper::data::{columns, window_mean, xy, Rec, Select};
@@ -132,7 +132,7 @@ pub fn fig_9a(ctx: &mut Ctx) -> Result<FigOut> {
     let mut f = fig("Fig. 9a: p̄_ss ε_D against ρ̄", "ρ̄", "p̄_ss ε_D", &short);
     let mut claims = vec![];
     let mut means = vec![];
-    let (mut dev_fe, mut dev_an): (f64, f64) = (0.0, 0.0);
+    let (mut dev_fe, mut dev_an) = (Worst::default(), Worst::default());
     let mut range = (INF, -INF);
     let mut slopes = vec![];
     for (i, &v) in z.a_v_pair.iter().enumerate() {
@@ -150,24 +150,16 @@ pub fn fig_9a(ctx: &mut Ctx) -> Result<FigOut> {
         for &(_, y) in &dem {
             range = (range.0.min(y), range.1.max(y));
         }
-        dev_fe = dev_fe.max(max_dev(&fe, &dem));
-        dev_an = dev_an.max(max_dev(&an, &dem));
+        dev_fe = dev_fe.merge(max_dev(&fe, &dem));
+        dev_an = dev_an.merge(max_dev(&an, &dem));
         slopes.push((v, slope(&dem)));
         means.push(mean(&dem.iter().map(|p| p.1).collect::<Vec<_>>()));
     }
     f.y_range = Some((0.6, 1.2));
     let files = vec![ctx.png("9a", "fig9a.png", &f)?];
-    claims.push(Claim::new(
-        "P2",
-        "p̄_ss ε_D of every DEM run",
-        format!("{} to {}", g(range.0), g(range.1)),
-        "≈ 1",
-        "every value within ±10% of 1",
-        range
-            .0
-            .is_finite()
-            .then(|| (range.0 - 1.0).abs() <= 0.1 && (range.1 - 1.0).abs() <= 0.1),
-    ));
+    // "≈ 1" is the paper's shorthand, not a tolerance: Eq. 15 itself gives 0.76–0.87 over the
+    // figure's range, so each DEM run is judged against Eq. 15 (the foam analytic check below).
+    let _ = range;
     claims.push(Claim::new(
         "P2",
         "slope of p̄_ss ε_D against ρ̄ (least squares, DEM)",
@@ -192,11 +184,11 @@ pub fn fig_9a(ctx: &mut Ctx) -> Result<FigOut> {
     ));
     claims.push(dev_claim(
         "P2",
-        "largest |foam analytic/DEM − 1| over the runs",
+        "largest |Eq. 15 (foam analytic)/DEM − 1| over the runs, run by run",
         dev_an,
         "within 5%",
         5,
-        true,
+        "the paper's words: DEM follows Eq. 15 within 5% (at its reference point its own values, ≈ 1.2 against 1.257, are 4.75% apart, so seed scatter has little room)",
     ));
     claims.push(dev_claim(
         "P2",
@@ -204,7 +196,7 @@ pub fn fig_9a(ctx: &mut Ctx) -> Result<FigOut> {
         dev_fe,
         "within 5%",
         5,
-        true,
+        "the paper's words (foam analytic and FE within 5% of the discrete values)",
     ));
     Ok(FigOut::new(
         "p̄_ss ε_D against ρ̄ for two v̄0 (DEM, foam FE, Eq. 15)",

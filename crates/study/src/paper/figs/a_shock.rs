@@ -174,7 +174,12 @@ pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
     f.y_range = Some((0.0, pts.iter().map(|p| p.1).fold(2.0, f64::max) * 1.15));
     let files = vec![ctx.png(id, &format!("fig{id}.png"), &f)?];
     let rho = spearman(&pts);
-    let wmax = pts.iter().map(|p| p.1).fold(f64::NAN, f64::max);
+    // A run without a width leaves the largest unknown (not the largest of the others).
+    let wmax = if !pts.is_empty() && pts.iter().all(|p| p.1.is_finite()) {
+        pts.iter().map(|p| p.1).fold(0.0, f64::max)
+    } else {
+        f64::NAN
+    };
     let direction = if trend > 0.0 {
         "decreases as e decreases"
     } else {
@@ -208,19 +213,27 @@ pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             "at most ≈ 10 D",
             "≤ 12 D",
             wmax.is_finite().then_some(wmax <= 12.0),
-        ),
+        )
+        .because("the paper's \"at most ≈ 10 D\", with 20% for its \"≈\" (the estimator's standard error is about 0.1 D)"),
     ];
     if id == "8a" {
         let lo: Vec<f64> = pts.iter().filter(|p| p.0 <= 0.5).map(|p| p.1).collect();
-        let m = lo.iter().copied().fold(f64::NAN, f64::max);
-        claims.push(Claim::new(
-            "P4",
-            "largest w for e ≤ 0.5",
-            format!("{} D", g(m)),
-            "≈ 1 D for e ≤ 0.5",
-            "≤ 2 D",
-            m.is_finite().then_some(m <= 2.0),
-        ));
+        let m = if !lo.is_empty() && lo.iter().all(|w| w.is_finite()) {
+            lo.iter().copied().fold(0.0, f64::max)
+        } else {
+            f64::NAN
+        };
+        claims.push(
+            Claim::new(
+                "P4",
+                "largest w for e ≤ 0.5",
+                format!("{} D", g(m)),
+                "≈ 1 D for e ≤ 0.5",
+                "≤ 2 D",
+                m.is_finite().then_some(m <= 2.0),
+            )
+            .because("the paper's \"≈ 1 D\", doubled: the profiles' strips are 0.5 D wide and the −0.85/−0.15 crossings are read between strips"),
+        );
     }
     Ok(FigOut::new(
         format!("steady shock width, {title}"),

@@ -4,6 +4,7 @@
 
 use super::common::{
     all_finite, asymptote, dev_claim, fig, line, list, markers, max_dev, mbar_label, mean, spread,
+    Worst,
 };
 use crate::paper::claims::{g, pct, rel, slope, spearman, Claim};
 use crate::paper::data::{xy, Rec, Select};
@@ -61,7 +62,7 @@ pub fn fig_14b(ctx: &mut Ctx) -> Result<FigOut> {
             dev,
             "the foam model's predictions agree",
             5,
-            !fe.is_empty(),
+            "the paper's words for the foam analogue (within 5% of the discrete values, P2)",
         ),
     ];
     Ok(FigOut::new(
@@ -92,7 +93,7 @@ pub fn fig_17(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
     );
     let mut spreads = vec![];
     let mut slopes = vec![];
-    let mut fe_dev: f64 = 0.0;
+    let mut fe_dev = Worst::default();
     for (i, &m) in z.b_v_mbar.iter().enumerate() {
         let rm = r.with("target.mass_ratio", m);
         let dem = it_ss_against(&rm.model("dem"), "column.normalised_velocity");
@@ -105,7 +106,7 @@ pub fn fig_17(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             i,
             2,
         ));
-        fe_dev = fe_dev.max(max_dev(&fe, &dem));
+        fe_dev = fe_dev.merge(max_dev(&fe, &dem));
         spreads.push((m, spread(&dem.iter().map(|p| p.1).collect::<Vec<_>>()).2));
         let rise =
             dem.last().map_or(f64::NAN, |p| p.1) / dem.first().map_or(f64::NAN, |p| p.1) - 1.0;
@@ -114,19 +115,41 @@ pub fn fig_17(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
     let mut files = vec![ctx.png(id, &format!("fig{id}.png"), &f)?];
     let mut claims = vec![];
     if id == "17a" {
-        claims.push(Claim::new(
-            "P10",
-            format!(
-                "ρ̄ = 0.1: (max − min)/mean of Ī_t^ss over v̄0 = {:?} (DEM)",
-                z.b_v
-            ),
-            list(&spreads, |(m, s)| {
-                format!("{}: {}", mbar_label(*m), pct(*s))
-            }),
-            "negligible dependence upon v̄0",
-            "≤ 3% for every M̄",
-            all_finite(spreads.iter().map(|p| p.1), |s| s <= 0.03),
-        ));
+        // ρ̄ = 0.4's rise over v̄0 at the same M̄ (the same sweep), the yardstick of
+        // "negligible".
+        let dense = Rec::all(&d).with("column.relative_density", 0.4);
+        let against: Vec<(f64, f64, f64)> = spreads
+            .iter()
+            .filter(|(m, _)| *m >= 8.0)
+            .map(|&(m, s)| {
+                let dem = it_ss_against(
+                    &dense.with("target.mass_ratio", m).model("dem"),
+                    "column.normalised_velocity",
+                );
+                let rise = dem.last().map_or(f64::NAN, |p| p.1)
+                    / dem.first().map_or(f64::NAN, |p| p.1)
+                    - 1.0;
+                (m, s, rise)
+            })
+            .collect();
+        claims.push(
+            Claim::new(
+                "P10",
+                format!(
+                    "M̄ ≥ 8: (max − min)/mean of Ī_t^ss over v̄0 = {:?} at ρ̄ = 0.1, against its rise over the same v̄0 at ρ̄ = 0.4 (DEM)",
+                    z.b_v
+                ),
+                list(&against, |(m, s, r)| {
+                    format!("{}: {} against {}", mbar_label(*m), pct(*s), pct(*r))
+                }),
+                "negligible dependence upon v̄0 (ρ̄ = 0.1); increases slightly with v̄0 (ρ̄ = 0.4)",
+                "spread at ρ̄ = 0.1 below the rise at ρ̄ = 0.4, for every M̄ ≥ 8",
+                (!against.is_empty())
+                    .then(|| all_finite(against.iter().map(|p| p.2 - p.1), |d| d > 0.0))
+                    .flatten(),
+            )
+            .because("the paper gives no number for \"negligible\"; it contrasts ρ̄ = 0.1 with ρ̄ = 0.4, so the one is measured against the other"),
+        );
         let (c, png) = p11(ctx)?;
         claims.extend(c);
         files.push(png);
@@ -149,7 +172,7 @@ pub fn fig_17(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
         fe_dev,
         "the foam model mimics the discrete calculations over v̄0",
         5,
-        true,
+        "the paper's words for the foam analogue (within 5% of the discrete values, P2)",
     ));
     Ok(FigOut::new(
         format!("Ī_t^ss against v̄0 for three M̄, ρ̄ = {rho}"),
@@ -180,9 +203,25 @@ fn p11(ctx: &mut Ctx) -> Result<(Vec<Claim>, String)> {
     let mut worst: f64 = 0.0;
     let mut parts = vec![];
     let mut bars = vec![];
+    // D/b at fixed v̄0 is an exact similarity of the 2D model (every mass and every force
+    // scale with b; `crates/case/tests/similarity.rs` proves the normalised series identical),
+    // so its runs are drawn but not judged: a check that holds by construction measures nothing.
+    let varies_b = |x: &Rec| {
+        x.num("particles.restitution") == 0.8
+            && x.num("particles.friction") == 0.7
+            && x.num("particles.thickness") != 1e-3
+    };
     for (k, x) in r.iter().filter(|x| !is_ref(x)).enumerate() {
         let dev = rel(x.num("It_ss_over_I0"), reference);
-        worst = worst.max(dev.abs());
+        bars.push((k as f64 + 1.0, x.num("It_ss_over_I0")));
+        if varies_b(x) {
+            continue;
+        }
+        worst = if dev.is_finite() {
+            worst.max(dev.abs())
+        } else {
+            f64::NAN
+        };
         let what = if x.num("particles.restitution") != 0.8 {
             format!("e = {}", x.num("particles.restitution"))
         } else if x.num("particles.friction") != 0.7 {
@@ -191,7 +230,6 @@ fn p11(ctx: &mut Ctx) -> Result<(Vec<Claim>, String)> {
             format!("D/b = {}", g(200e-6 / x.num("particles.thickness")))
         };
         parts.push(format!("{what}: {}", pct(dev)));
-        bars.push((k as f64 + 1.0, x.num("It_ss_over_I0")));
     }
     let tol = scatter.max(0.01);
     let mut f = fig(
@@ -212,12 +250,14 @@ fn p11(ctx: &mut Ctx) -> Result<(Vec<Claim>, String)> {
     Ok((
         vec![Claim::new(
             "P11",
-            "Ī_t^ss at ρ̄ = 0.2, M̄ = 4 with e, μ or D/b changed, against the mean of three seeds of the reference case (v̄0 held at 0.304)",
+            "Ī_t^ss at ρ̄ = 0.2, M̄ = 4 with e or μ changed, against the mean of three seeds of the reference case (v̄0 held at 0.304); D/b is not judged: at fixed v̄0 it is an exact similarity of the 2D model (crates/case/tests/similarity.rs)",
             format!("{}; seed scatter (max − min)/mean {}", parts.join("; "), pct(scatter)),
             "less than 1% effect",
             format!("every |change| ≤ max(1%, seed scatter) = {}", pct(tol)),
-            (!parts.is_empty() && scatter.is_finite()).then_some(worst <= tol),
-        )],
+            (!parts.is_empty() && scatter.is_finite() && worst.is_finite())
+                .then_some(worst <= tol),
+        )
+        .because("the paper's 1%, widened to the measured scatter of three seeds of the reference case where that is larger (a difference below the seed scatter cannot be seen)")],
         png,
     ))
 }

@@ -140,16 +140,65 @@ pub fn spread(v: &[f64]) -> (f64, f64, f64) {
     (mn, mx, (mx - mn) / mean(v))
 }
 
-/// Largest |y/y_DEM − 1| of a model's points against the DEM points at the same x (0 when no
-/// x matches).
-pub fn max_dev(model: &[(f64, f64)], dem: &[(f64, f64)]) -> f64 {
-    let mut dev: f64 = 0.0;
-    for (x, y) in dem {
-        if let Some(q) = model.iter().find(|q| (q.0 - x).abs() < 1e-9) {
-            dev = dev.max(rel(q.1, *y).abs());
+/// The largest |model/DEM − 1| over pairs of values, not evaluated as soon as one pair lacks
+/// its model value or holds a non-finite one, or while there is no pair at all: a missing run
+/// can never shrink the deviation it would have set.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Worst {
+    dev: f64,
+    pairs: usize,
+    missing: usize,
+}
+
+impl Worst {
+    /// One pair: the model's value (None when the model has no point there) and DEM's.
+    pub fn add(&mut self, model: Option<f64>, dem: f64) {
+        match model {
+            Some(m) if m.is_finite() && dem.is_finite() => {
+                self.dev = self.dev.max(rel(m, dem).abs());
+                self.pairs += 1;
+            }
+            _ => self.missing += 1,
         }
     }
-    dev
+
+    /// Both sets of pairs.
+    pub fn merge(self, o: Worst) -> Worst {
+        Worst {
+            dev: self.dev.max(o.dev),
+            pairs: self.pairs + o.pairs,
+            missing: self.missing + o.missing,
+        }
+    }
+
+    /// The largest deviation, if every pair had both values and there was one.
+    pub fn value(&self) -> Option<f64> {
+        (self.missing == 0 && self.pairs > 0).then_some(self.dev)
+    }
+
+    /// What the runs gave, for the table: the deviation, or why there is none.
+    pub fn measured(&self) -> String {
+        match self.value() {
+            Some(d) => pct(d),
+            None if self.pairs + self.missing == 0 => "— (no pair of runs)".into(),
+            None => format!(
+                "— ({} of {} pairs lack a finite value)",
+                self.missing,
+                self.pairs + self.missing
+            ),
+        }
+    }
+}
+
+/// [`Worst`] of a model's points against the DEM points at the same x: a DEM point without a
+/// model point at its x counts as missing.
+pub fn max_dev(model: &[(f64, f64)], dem: &[(f64, f64)]) -> Worst {
+    let mut w = Worst::default();
+    for (x, y) in dem {
+        let q = model.iter().find(|q| (q.0 - x).abs() < 1e-9).map(|q| q.1);
+        w.add(q, *y);
+    }
+    w
 }
 
 /// |a/b − 1| ≤ tol; None unless both are finite.
@@ -170,22 +219,23 @@ pub fn list<T>(items: &[T], f: impl Fn(&T) -> String) -> String {
     items.iter().map(f).collect::<Vec<_>>().join("; ")
 }
 
-/// A check that the largest relative deviation `dev` is at most `percent` % (not evaluated
-/// unless `evaluated`).
+/// A check that the largest relative deviation is at most `percent` % (not evaluated when
+/// [`Worst::value`] is None), with the reason for that tolerance.
 pub fn dev_claim(
     id: &'static str,
     check: impl Into<String>,
-    dev: f64,
+    dev: Worst,
     paper: &str,
     percent: u32,
-    evaluated: bool,
+    reason: &str,
 ) -> Claim {
     Claim::new(
         id,
         check,
-        pct(dev),
+        dev.measured(),
         paper,
         format!("≤ {percent}%"),
-        evaluated.then_some(dev <= f64::from(percent) / 100.0),
+        dev.value().map(|d| d <= f64::from(percent) / 100.0),
     )
+    .because(reason)
 }

@@ -44,6 +44,15 @@ pub fn sweeps_of(id: &str, z: &Sizes) -> Vec<String> {
 }
 
 /// Dispatch.
+/// The problem a figure's runs solve: "A", "B" or "C".
+pub fn problem_of(fig: &str) -> &'static str {
+    match fig {
+        "5b" | "7" | "8a" | "8b" | "8c" | "9a" | "9b" => "A",
+        "19a" | "19b" => "C",
+        _ => "B",
+    }
+}
+
 pub fn figure(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
     match id {
         "5b" => a_pressure::fig_5b(ctx),
