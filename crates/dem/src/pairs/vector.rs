@@ -26,6 +26,7 @@ use crate::contact::{law, Coeffs, ContactModel};
 use crate::math::Vec2;
 use crate::neighbor::{ListChunk, CHUNK};
 use crate::simd::{Lanes, Real};
+use std::cell::RefCell;
 
 /// Entries per block (a multiple of every lane count): the block's buffers, about 10 KiB,
 /// stay in L1.
@@ -67,6 +68,12 @@ struct Block {
     /// Touching entries in the block, and their largest overlap [m] (0 if none).
     contacts: usize,
     max_overlap: f64,
+}
+
+thread_local! {
+    /// Each thread's block, made once: zeroing its 14 KiB for every chunk cost about 3% of a
+    /// dense run.
+    static SCRATCH: RefCell<Option<Box<Block>>> = const { RefCell::new(None) };
 }
 
 impl Block {
@@ -128,7 +135,46 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     // The gathers below read x[i] for i = base + k (k < rows) and x[j] for every listed j.
     assert!(base + rows <= np && np <= i32::MAX as usize);
     let (start, end) = (list.start[0] as usize, list.start[rows] as usize);
-    let mut blk = Block::new();
+    SCRATCH.with_borrow_mut(|scratch| {
+        let blk = scratch.get_or_insert_with(|| Box::new(Block::new()));
+        // SAFETY: the caller's contract, and the block's contents are overwritten by each
+        // block's `load_block` and `screen` before they are read.
+        unsafe {
+            blocks::<L>(
+                blk,
+                list,
+                (base, gbase, n, rows, np),
+                (start, end),
+                (x, y, vx, vy, omega),
+                (fx, fy, tq, untouched),
+                model,
+                &g,
+                &mut st,
+            )
+        };
+    });
+    st
+}
+
+/// The blocks of entries `start..end` of a chunk's list: screen, law and walk (see the module
+/// docs), the outcome added to `st`.
+///
+/// # Safety
+/// As [`chunk_pass`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+unsafe fn blocks<L: Lanes>(
+    blk: &mut Block,
+    list: &mut ListChunk,
+    (base, gbase, n, rows, np): (usize, usize, usize, usize, usize),
+    (start, end): (usize, usize),
+    (x, y, vx, vy, omega): Kinematics,
+    (fx, fy, tq, untouched): Shares,
+    model: &ContactModel,
+    g: &Geometry,
+    st: &mut PairStat,
+) {
+    let _ = (n, rows);
     // The row being summed (array index; none yet) and its sums so far: the disc's sum over its
     // touching entries in list order, added to its share once the next row's first touching
     // entry (or the end of the chunk) is reached, as the scalar pass adds it at the end of the
@@ -141,13 +187,13 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     let mut lo = start;
     while lo < end {
         let hi = (lo + BLK).min(end);
-        fill_row = load_block::<L>(&mut blk, list, base, lo, hi, fill_row, np);
+        fill_row = load_block::<L>(blk, list, base, lo, hi, fill_row, np);
         // SAFETY: the caller's contract (L's instructions), and `screen` and `law` read the
         // five slices only at the indices in `blk.own`/`blk.nbr`, which are below their common
         // length `np` (the discs' by the assert above, the partners' checked by `load_block`).
         unsafe {
-            screen::<L>(&mut blk, hi - lo, (x, y), &g);
-            law_pass::<L>(&mut blk, (vx, vy, omega), model, &g);
+            screen::<L>(blk, hi - lo, (x, y), g);
+            law_pass::<L>(blk, (vx, vy, omega), model, g);
         }
         let touching = blk.contacts;
         st.contacts += touching as u64;
@@ -190,7 +236,6 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     if row != usize::MAX {
         add_row((fx, fy, tq, untouched), row - gbase, f, t);
     }
-    st
 }
 
 /// A touching row's sums added to its disc's share `kl`, as the scalar pass adds them at the
