@@ -35,6 +35,12 @@ pub fn pick_kernel(name: &str) -> Result<study::Kernel, InputError> {
     study::Kernel::from_name(name).map_err(InputError::Kernel)
 }
 
+/// `--shard I/N|auto`, read from this process's environment for `auto`.
+fn pick_shard(arg: Option<&str>) -> Result<Option<study::sweep::shard::Shard>, InputError> {
+    arg.map(|a| study::sweep::shard::Shard::parse(a, &|k| std::env::var(k).ok()))
+        .transpose()
+}
+
 /// `--threads` and `--kernel`.
 pub type Engine<'a> = (Option<usize>, &'a str);
 
@@ -148,10 +154,11 @@ pub fn sweep(
     sets: &[String],
     jobs: Option<usize>,
     (threads, kernel): Engine,
-    limit: Option<usize>,
+    (limit, shard): (Option<usize>, Option<&str>),
     dry_run: bool,
 ) -> Result<()> {
     let cmd = SweepCommand {
+        shard: pick_shard(shard)?,
         path,
         out,
         sets,
@@ -173,8 +180,10 @@ pub fn paper(
     jobs: Option<usize>,
     (threads, kernel): Engine,
     dry_run: bool,
+    shard: Option<&str>,
 ) -> Result<()> {
     let cmd = PaperCommand {
+        shard: pick_shard(shard)?,
         fig,
         scale,
         out,

@@ -156,6 +156,10 @@ enum Command {
         /// Run at most N unfinished points, then stop (rerun to go on).
         #[arg(long, value_name = "N")]
         limit: Option<usize>,
+        /// Run only shard I of N of the points (I/N, or auto from Slurm, Open MPI or PMI) and
+        /// write no tables; rerun without it to merge. See docs/cluster.md.
+        #[arg(long, value_name = "I/N|auto")]
+        shard: Option<String>,
         /// Validate every point and list them; run nothing.
         #[arg(long)]
         dry_run: bool,
@@ -183,6 +187,10 @@ enum Command {
         /// Validate every run of the figure(s) and print their number and cost; run nothing.
         #[arg(long)]
         dry_run: bool,
+        /// Run only shard I of N of the figures' runs (I/N, or auto from Slurm, Open MPI or
+        /// PMI) and draw nothing; rerun without it to merge. See docs/cluster.md.
+        #[arg(long, value_name = "I/N|auto")]
+        shard: Option<String>,
     },
 }
 
@@ -277,7 +285,16 @@ fn main() -> ExitCode {
             kernel,
             limit,
             dry_run,
-        } => commands::sweep(&sweep, out, &sets, jobs, (threads, &kernel), limit, dry_run),
+            shard,
+        } => commands::sweep(
+            &sweep,
+            out,
+            &sets,
+            jobs,
+            (threads, &kernel),
+            (limit, shard.as_deref()),
+            dry_run,
+        ),
         Command::Paper {
             fig,
             scale,
@@ -286,7 +303,16 @@ fn main() -> ExitCode {
             threads,
             kernel,
             dry_run,
-        } => commands::paper(&fig, &scale, out, jobs, (threads, &kernel), dry_run),
+            shard,
+        } => commands::paper(
+            &fig,
+            &scale,
+            out,
+            jobs,
+            (threads, &kernel),
+            dry_run,
+            shard.as_deref(),
+        ),
     };
     match res {
         Ok(()) => ExitCode::SUCCESS,

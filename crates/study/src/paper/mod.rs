@@ -231,9 +231,47 @@ pub fn summary_md(reports: &[Report], scale: Scale) -> String {
     s
 }
 
+/// `paper --shard I/N`: this shard's points of every sweep the figures use, in the figures'
+/// order; the figures and claims are left to the merge (the same command without `--shard`).
+fn run_shard(ctx: &mut Ctx, figs: &[&str], s: crate::sweep::shard::Shard) -> Result<()> {
+    let mut names: Vec<String> = vec![];
+    for f in figs {
+        for n in figs::sweeps_of(f, &ctx.z) {
+            if !names.contains(&n) {
+                names.push(n);
+            }
+        }
+    }
+    let (mut ran, mut failed) = (0, 0);
+    let mut load = vec![0.0; s.count];
+    for n in &names {
+        let Some(sweep) = ctx.z.sweep(n) else {
+            bail!("internal: no built-in sweep {n}");
+        };
+        let costs: Vec<f64> = sweep.points()?.iter().map(|p| p.cost).collect();
+        ctx.opts.owner = Some(std::sync::Arc::new(crate::sweep::shard::deal_onto(
+            &costs, &mut load,
+        )));
+        let done = ctx.runs(n)?;
+        ran += done.outcome.ran;
+        failed += done.outcome.failed.len();
+    }
+    println!(
+        "shard {} done: {} sweeps, ran {ran} points, {failed} failed; once every shard has finished, merge with the same command without --shard: it runs nothing and draws the figures and claims",
+        s.label(),
+        names.len()
+    );
+    if failed > 0 {
+        bail!("{failed} points failed (rerun the shard to retry them)");
+    }
+    Ok(())
+}
+
 /// `paper --dry-run`: validate every run of the figures and print their number and cost.
-fn plan(figs: &[&str], scale: Scale) -> Result<()> {
+fn plan(figs: &[&str], scale: Scale, shard: Option<crate::sweep::shard::Shard>) -> Result<()> {
     let z = Sizes::of(scale);
+    let (mut all_costs, mut all_owners) = (vec![], vec![]);
+    let mut load = vec![0.0; shard.map_or(1, |s| s.count)];
     let mut seen: Vec<String> = vec![];
     let (mut total_pts, mut total_cost) = (0, 0.0);
     println!("{} scale", scale.name());
@@ -250,6 +288,9 @@ fn plan(figs: &[&str], scale: Scale) -> Result<()> {
                 bail!("internal: no built-in sweep {name}");
             };
             let pts = sw.points()?;
+            let costs: Vec<f64> = pts.iter().map(|p| p.cost).collect();
+            all_owners.extend(crate::sweep::shard::deal_onto(&costs, &mut load));
+            all_costs.extend(costs);
             n += pts.len();
             cost += pts.iter().map(|p| p.cost).sum::<f64>();
         }
@@ -258,6 +299,12 @@ fn plan(figs: &[&str], scale: Scale) -> Result<()> {
         total_cost += cost;
     }
     println!("in all: {total_pts} runs, {total_cost:.2e} discs × steps");
+    if let Some(s) = shard {
+        print!(
+            "{}",
+            crate::sweep::shard::plan_md(&all_costs, &all_owners, s.count)
+        );
+    }
     Ok(())
 }
 
@@ -277,6 +324,8 @@ pub struct PaperCommand<'a> {
     pub dry_run: bool,
     /// The engine's passes (`--kernel`; the same results with any).
     pub kernel: dem::Kernel,
+    /// Run only this shard's points of the figures' sweeps, and draw and judge nothing.
+    pub shard: Option<crate::sweep::shard::Shard>,
     /// Stops the runs when raised.
     pub interrupt: Interrupt,
 }
@@ -318,7 +367,7 @@ pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
         .into());
     }
     if dry_run {
-        return plan(&figs, scale);
+        return plan(&figs, scale, cmd.shard);
     }
     let out = cmd
         .out
@@ -334,9 +383,10 @@ pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
         cmd.interrupt.clone(),
     );
     opts.kernel = cmd.kernel;
+    opts.shard = cmd.shard;
     std::fs::create_dir_all(&out)
         .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", out.display()))?;
-    let console = start_console(&out.join("paper.log"));
+    let console = start_console(&out.join(crate::sweep::log_name("paper", cmd.shard)));
     let mut ctx = Ctx {
         z: Sizes::of(scale),
         out: out.clone(),
@@ -345,6 +395,9 @@ pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
         cache: HashMap::new(),
         asked: vec![],
     };
+    if let Some(s) = cmd.shard {
+        return run_shard(&mut ctx, &figs, s);
+    }
     let mut stopped = false;
     let mut reports = vec![];
     for f in &figs {

@@ -39,6 +39,11 @@ pub struct Options {
     pub interrupt: Interrupt,
     /// The engine's passes (`--kernel`; the same results with any).
     pub kernel: dem::Kernel,
+    /// Run only this shard's points, and write no tables (`--shard`; see `shard.rs`).
+    pub shard: Option<super::shard::Shard>,
+    /// The shard of each point when the caller dealt them (`paper`, over all its sweeps);
+    /// else [`super::shard::deal`] over this sweep's points.
+    pub owner: Option<std::sync::Arc<Vec<usize>>>,
 }
 
 impl Options {
@@ -58,6 +63,8 @@ impl Options {
             limit,
             interrupt,
             kernel: dem::Kernel::best(),
+            shard: None,
+            owner: None,
         }
     }
 }
@@ -250,11 +257,25 @@ pub fn run(
     let pd = points_dir(dir);
     std::fs::create_dir_all(&pd)
         .with_context(|| format!("cannot create the output folder {}", pd.display()))?;
-    write_atomic(&dir.join("points.csv"), plan_csv(sweep, points).as_bytes())?;
+    // A shard writes its points only; the merge (a plain run) writes the plan and the tables.
+    if opts.shard.is_none() {
+        write_atomic(&dir.join("points.csv"), plan_csv(sweep, points).as_bytes())?;
+    }
     let results: Vec<Option<Ordered>> = points.iter().map(|p| finished(dir, p)).collect();
-    let reused = results.iter().filter(|r| r.is_some()).count();
+    let owner = opts.shard.map(|s| {
+        let costs: Vec<f64> = points.iter().map(|p| p.cost).collect();
+        let dealt = match &opts.owner {
+            Some(o) if o.len() == points.len() => o.to_vec(),
+            _ => super::shard::deal(&costs, s.count),
+        };
+        (s.index, dealt)
+    });
+    let mine = |k: usize| owner.as_ref().is_none_or(|(i, o)| o[k] == *i);
+    let reused = (0..points.len())
+        .filter(|&k| mine(k) && results[k].is_some())
+        .count();
     let mut todo: Vec<usize> = (0..points.len())
-        .filter(|&k| results[k].is_none())
+        .filter(|&k| mine(k) && results[k].is_none())
         .collect();
     let deferred = match opts.limit {
         Some(l) if l < todo.len() => {
@@ -272,7 +293,9 @@ pub fn run(
         deferred,
         opts,
     ));
-    write_tables(dir, sweep, points, &results, &vec![false; points.len()])?;
+    if opts.shard.is_none() {
+        write_tables(dir, sweep, points, &results, &vec![false; points.len()])?;
+    }
     let batch = Batch {
         sweep,
         points,
@@ -316,8 +339,12 @@ fn start_line(
     opts: &Options,
 ) -> String {
     let per_job = (opts.threads / opts.jobs).max(1);
+    let of = match opts.shard {
+        Some(s) => format!(" (shard {}: its share)", s.label()),
+        None => String::new(),
+    };
     format!(
-        "{name}: {n} points, {reused} finished before, {todo} to run{} ({} job{}, {per_job} thread{} each)",
+        "{name}: {n} points{of}, {reused} finished before, {todo} to run{} ({} job{}, {per_job} thread{} each)",
         if deferred > 0 {
             format!(", {deferred} left for later (--limit)")
         } else {

@@ -13,6 +13,7 @@ pub mod file;
 pub mod fit;
 pub mod points;
 mod schedule;
+pub mod shard;
 pub mod table;
 
 use crate::config::InputError;
@@ -161,6 +162,15 @@ pub fn run_sweep(
 ) -> Result<Done> {
     let points = sweep.points()?;
     let outcome = exec::run(&sweep, &points, dir, opts, console, name)?;
+    if opts.shard.is_some() {
+        // The tables, fits and figures are the merge's (a plain run on the folder).
+        return Ok(Done {
+            sweep,
+            points,
+            outcome,
+            dir: dir.to_path_buf(),
+        });
+    }
     let f = fits(&sweep, &points, &outcome.results);
     if sweep.axis_index("target.mass_ratio").is_some() {
         crate::output::write_atomic(&dir.join("fits.csv"), fits_csv(&f).as_bytes())?;
@@ -203,6 +213,8 @@ pub struct SweepCommand<'a> {
     pub dry_run: bool,
     /// The engine's passes (`--kernel`; the same results with any).
     pub kernel: dem::Kernel,
+    /// Run only this shard's points (`--shard`).
+    pub shard: Option<shard::Shard>,
     /// Stops the sweep when raised.
     pub interrupt: Interrupt,
 }
@@ -246,6 +258,13 @@ pub fn command(cmd: &SweepCommand, start_console: StartConsole) -> Result<()> {
         print!("{}", exec::plan_csv(&sweep, &points));
         let cost: f64 = points.iter().map(|p| p.cost).sum();
         println!("about {cost:.2e} discs × steps in all");
+        if let Some(s) = cmd.shard {
+            let costs: Vec<f64> = points.iter().map(|p| p.cost).collect();
+            print!(
+                "{}",
+                shard::plan_md(&costs, &shard::deal(&costs, s.count), s.count)
+            );
+        }
         return Ok(());
     }
     drop(points);
@@ -258,13 +277,26 @@ pub fn command(cmd: &SweepCommand, start_console: StartConsole) -> Result<()> {
     });
     let mut opts = Options::new(jobs, threads, limit, cmd.interrupt.clone());
     opts.kernel = cmd.kernel;
+    opts.shard = cmd.shard;
     std::fs::create_dir_all(&dir)
         .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", dir.display()))?;
-    let console = start_console(&dir.join("sweep.log"));
+    let console = start_console(&dir.join(log_name("sweep", cmd.shard)));
     let name = sweep.title.clone().unwrap_or_else(|| "sweep".into());
     let done = run_sweep(sweep, &dir, &opts, console.as_ref(), &name, true)?;
     drop(console);
     let o = &done.outcome;
+    if let Some(s) = cmd.shard {
+        println!(
+            "shard {} done: ran {} points, reused {}, failed {} ({:.1} s); once every shard has finished, merge with the same command without --shard: it runs nothing and writes sweep.csv{}",
+            s.label(),
+            o.ran,
+            o.reused,
+            o.failed.len(),
+            o.seconds,
+            if done.sweep.axis_index("target.mass_ratio").is_some() { ", fits.csv" } else { "" }
+        );
+        return failures(&done);
+    }
     println!(
         "sweep done: ran {} points, reused {}, failed {}, left {} ({:.1} s)",
         o.ran,
@@ -274,6 +306,20 @@ pub fn command(cmd: &SweepCommand, start_console: StartConsole) -> Result<()> {
         o.seconds
     );
     println!("wrote {}/sweep.csv", dir.display());
+    failures(&done)
+}
+
+/// The log of a sweep or paper run (`sweep.log`), one per shard on a shared folder.
+pub fn log_name(stem: &str, shard: Option<shard::Shard>) -> String {
+    match shard {
+        Some(s) => format!("{stem}.shard-{}-of-{}.log", s.index, s.count),
+        None => format!("{stem}.log"),
+    }
+}
+
+/// An error listing the failed points, if any.
+fn failures(done: &Done) -> Result<()> {
+    let o = &done.outcome;
     if !o.failed.is_empty() {
         let list: Vec<String> = o
             .failed

@@ -200,6 +200,10 @@ impl Batch<'_> {
                 st.failed.push((idx, msg));
             }
         }
+        // A shard leaves the tables to the merge.
+        if self.opts.shard.is_some() {
+            return;
+        }
         if let Err(e) = write_tables(self.dir, self.sweep, self.points, &st.results, &st.ran_now) {
             shared.keep_error(e);
         }
