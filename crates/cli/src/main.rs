@@ -168,7 +168,8 @@ enum Command {
     Paper {
         /// 5b, 7, 8a, 8b, 8c, 9a, 9b, 13, 14a, 14b, 15, 16, 17a, 17b, 19a, 19b, or all.
         fig: String,
-        /// quick (minutes per figure on 2 cores), paper (the paper's sizes) or tiny (tests).
+        /// quick (minutes per figure on 2 cores), quick-walls (quick with the paper's side-wall
+        /// friction μ = 0.7), paper (the paper's sizes) or tiny (tests).
         #[arg(long, default_value = "quick")]
         scale: String,
         /// Output folder (default: out/paper-<scale>).

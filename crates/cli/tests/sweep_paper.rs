@@ -127,7 +127,7 @@ fn fig16_at_tiny_scale_runs_draws_and_judges_its_claims() {
 
 #[test]
 fn every_run_of_every_figure_validates_at_each_scale() {
-    for scale in ["tiny", "quick", "paper"] {
+    for scale in ["tiny", "quick", "quick-walls", "paper"] {
         let o = bin()
             .args(["paper", "all", "--dry-run", "--scale", scale])
             .output()

@@ -344,7 +344,7 @@ pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
     let Some(scale) = Scale::parse(scale) else {
         return Err(crate::config::InputError::Set {
             arg: format!("--scale {scale}"),
-            message: "allowed: quick, paper, tiny".into(),
+            message: "allowed: quick, quick-walls, paper, tiny".into(),
         }
         .into());
     };

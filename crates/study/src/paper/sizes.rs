@@ -8,6 +8,9 @@ pub enum Scale {
     Tiny,
     /// Minutes per figure on 2 cores.
     Quick,
+    /// The quick scale with the paper's side walls (μ = 0.7 instead of frictionless): the
+    /// checks that rest on wall friction judged in the paper's configuration.
+    QuickWalls,
     /// The paper's sizes.
     Paper,
 }
@@ -18,6 +21,7 @@ impl Scale {
         match s {
             "tiny" => Some(Scale::Tiny),
             "quick" => Some(Scale::Quick),
+            "quick-walls" => Some(Scale::QuickWalls),
             "paper" => Some(Scale::Paper),
             _ => None,
         }
@@ -28,6 +32,7 @@ impl Scale {
         match self {
             Scale::Tiny => "tiny",
             Scale::Quick => "quick",
+            Scale::QuickWalls => "quick-walls",
             Scale::Paper => "paper",
         }
     }
@@ -144,6 +149,11 @@ impl Sizes {
         };
         match scale {
             Scale::Quick => quick,
+            Scale::QuickWalls => Sizes {
+                scale,
+                walls_mu: 0.7,
+                ..quick
+            },
             // The paper's sizes, output intervals and side-wall friction; the parameter lists
             // (and the end times in t̂) are those of the quick scale.
             Scale::Paper => Sizes {

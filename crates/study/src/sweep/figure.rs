@@ -303,7 +303,64 @@ pub fn summary_figure(
             });
         }
     }
+    let (corner, room) = clear_corner(&fig.series);
+    fig.legend = corner;
+    if fig.y_range.is_none() {
+        fig.y_range = room;
+    }
     fig
+}
+
+/// Where the legend hides no data: the first corner (lower right, upper right, upper left,
+/// lower left) with no data point in its quarter of the plot (30% of each axis); when every
+/// corner holds one, the lower right with the y axis extended downwards to make room.
+fn clear_corner(series: &[Series]) -> (LegendPosition, Option<(f64, f64)>) {
+    let pts: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().copied())
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    let range = |f: fn(&(f64, f64)) -> f64| {
+        pts.iter()
+            .map(f)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    };
+    let ((x0, x1), (y0, y1)) = (range(|p| p.0), range(|p| p.1));
+    let (xq, yq) = (0.3 * (x1 - x0), 0.3 * (y1 - y0));
+    let count = |right: bool, upper: bool| {
+        pts.iter()
+            .filter(|p| {
+                if right {
+                    p.0 >= x1 - xq
+                } else {
+                    p.0 <= x0 + xq
+                }
+            })
+            .filter(|p| {
+                if upper {
+                    p.1 >= y1 - yq
+                } else {
+                    p.1 <= y0 + yq
+                }
+            })
+            .count()
+    };
+    let corners = [
+        (LegendPosition::LowerRight, count(true, false)),
+        (LegendPosition::UpperRight, count(true, true)),
+        (LegendPosition::UpperLeft, count(false, true)),
+        (LegendPosition::LowerLeft, count(false, false)),
+    ];
+    match corners.iter().find(|c| c.1 == 0) {
+        Some(c) => (c.0, None),
+        None if y1 > y0 => (
+            LegendPosition::LowerRight,
+            Some((y0 - 0.45 * (y1 - y0), y1 + 0.05 * (y1 - y0))),
+        ),
+        None => (LegendPosition::LowerRight, None),
+    }
 }
 
 /// Build a time-series figure: columns `f.x` and `f.y` of every finished point's

@@ -1,0 +1,90 @@
+//! The verdicts committed under `results/` are what the tool gives on the committed runs: each
+//! folder, re-judged in a copy, runs nothing and writes the same claims and tables. A change
+//! to a check, a tolerance or an estimator that alters a verdict fails here until the folder is
+//! regenerated with the command in docs/paper.md.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sandslug"))
+}
+
+fn results() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../results")
+}
+
+fn copy(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let target = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy(&e.path(), &target);
+        } else {
+            std::fs::copy(e.path(), &target).unwrap();
+        }
+    }
+}
+
+fn rejudge(scale: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join(scale);
+    copy(&results().join(scale), &dir);
+    let o = bin()
+        .args(["paper", "all", "--scale", scale, "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let sweeps: Vec<&str> = err.lines().filter(|l| l.contains("finished before")).collect();
+    assert!(sweeps.len() >= 10, "{err}");
+    assert!(sweeps.iter().all(|l| l.contains(" 0 to run")), "a committed run is missing: {err}");
+    let mut figures = 0;
+    for e in std::fs::read_dir(results().join(scale)).unwrap() {
+        let fig = e.unwrap().path();
+        let md = fig.join("claims.md");
+        if md.exists() {
+            let name = fig.file_name().unwrap();
+            let now = std::fs::read_to_string(dir.join(name).join("claims.md")).unwrap();
+            assert!(
+                now == std::fs::read_to_string(&md).unwrap(),
+                "results/{scale}/{}/claims.md is not what the tool gives now: regenerate it (docs/paper.md)",
+                name.to_string_lossy()
+            );
+            figures += 1;
+        }
+    }
+    assert_eq!(figures, 16, "every figure's claims are committed");
+}
+
+#[test]
+fn the_committed_quick_scale_verdicts_rejudge_to_themselves() {
+    rejudge("quick");
+}
+
+#[test]
+fn the_committed_quick_walls_verdicts_rejudge_to_themselves() {
+    rejudge("quick-walls");
+}
+
+#[test]
+fn the_committed_width_series_rejudges_to_itself() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ws");
+    let src = results().join("paper-scale/width-series");
+    copy(&src, &dir);
+    let o = bin()
+        .arg("sweep")
+        .arg(dir.join("width-series.toml"))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("8 finished before, 0 to run"), "{err}");
+    let read = |d: &Path| std::fs::read_to_string(d.join("sweep.csv")).unwrap();
+    assert_eq!(read(&dir), read(&src));
+}
