@@ -15,7 +15,7 @@ use dem::codec::{crc32, Reader, Writer};
 /// First bytes of every checkpoint.
 pub const MAGIC: &[u8; 14] = b"SANDSLUG-CKPT\0";
 /// Format version; a checkpoint of another version is refused (4: half neighbour lists).
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 fn bad(msg: impl Into<String>) -> CaseError {
     CaseError::Checkpoint(msg.into())
@@ -71,6 +71,22 @@ impl Run {
             opt(&mut b, r.t_hat);
             opt(&mut b, r.it_over_i0);
             b.u32(r.target_contacts);
+            match &r.structure {
+                Some(s) => {
+                    b.u8(1);
+                    for v in [
+                        s.front_velocity,
+                        s.back_velocity,
+                        s.core_compression,
+                        s.i_front,
+                        s.i_back,
+                        s.core_energy,
+                    ] {
+                        b.f64(v);
+                    }
+                }
+                None => b.u8(0),
+            }
         }
         b.u64(self.profiles.len() as u64);
         for p in &self.profiles {
@@ -99,6 +115,16 @@ impl Run {
         }
         opt(&mut b, c.steady_tol);
         dem::checkpoint::encode_state(&self.world, &mut b);
+        match &self.structure {
+            Some(s) => {
+                let data = s.encode();
+                b.u64(data.len() as u64);
+                for v in data {
+                    b.f64(v);
+                }
+            }
+            None => b.u64(0),
+        }
         let mut out = Writer::new();
         out.buf.extend_from_slice(MAGIC);
         out.u32(VERSION);
@@ -123,6 +149,25 @@ impl Run {
             let t_hat = read_opt(&mut r, "row")?;
             let it_over_i0 = read_opt(&mut r, "row")?;
             let target_contacts = r.u32("row").map_err(de)?;
+            let structure = match r.u8("row").map_err(de)? {
+                0 => None,
+                _ => {
+                    let mut s = [0.0; 6];
+                    for v in s.iter_mut() {
+                        *v = r.f64("row").map_err(de)?;
+                    }
+                    let [front_velocity, back_velocity, core_compression, i_front, i_back, core_energy] =
+                        s;
+                    Some(crate::series::StructureRow {
+                        front_velocity,
+                        back_velocity,
+                        core_compression,
+                        i_front,
+                        i_back,
+                        core_energy,
+                    })
+                }
+            };
             let [t, t_bar, p, p_bar, it, ke, ke_rot, target_velocity, target_position, i_r, sand_momentum] =
                 f;
             rows.push(Row {
@@ -140,6 +185,7 @@ impl Run {
                 i_r,
                 sand_momentum,
                 target_contacts,
+                structure,
             });
         }
         let np = r.u64("profiles").map_err(de)? as usize;
@@ -185,6 +231,26 @@ impl Run {
             ));
         }
         dem::checkpoint::decode_state(&mut self.world, &mut r).map_err(de)?;
+        let ns = r.u64("structure").map_err(de)? as usize;
+        if ns > r.remaining() / 8 {
+            return Err(bad(
+                "truncated checkpoint while reading the sandwich's state",
+            ));
+        }
+        let data = (0..ns)
+            .map(|_| r.f64("structure").map_err(de))
+            .collect::<Result<Vec<f64>, _>>()?;
+        match (&mut self.structure, ns) {
+            (None, 0) => {}
+            (Some(s), _) if ns > 0 => {
+                *s = foam::sandwich::Sandwich::decode(s.spec(), &data)?;
+            }
+            _ => {
+                return Err(bad(
+                    "the checkpoint's target is not this case's (sandwich or not)",
+                ))
+            }
+        }
         if r.remaining() != 0 {
             return Err(bad("trailing bytes in the checkpoint body"));
         }

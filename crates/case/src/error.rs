@@ -324,6 +324,23 @@ pub enum CaseError {
     #[error(transparent)]
     Engine(#[from] dem::DemError),
 
+    /// A sandwich core element collapsed (its length reached zero) after it densified.
+    #[error(
+        "step {step}: core element {element} of the sandwich collapsed under {pressure:.3e} Pa; \
+         a densified core stays elastic with modulus E_c and carries at most about \
+         E_c(1 − ε_D,c) = {limit:.3e} Pa: raise core.modulus or core.crush_stress"
+    )]
+    CoreCollapsed {
+        /// Step number.
+        step: u64,
+        /// Element index from the front face.
+        element: usize,
+        /// The sand's pressure on the front face in that step [Pa].
+        pressure: f64,
+        /// E_c(1 − ε_D,c) [Pa].
+        limit: f64,
+    },
+
     /// The foam model refused the set-up (e.g. too much work for `foam.elements`).
     #[error("foam model: {0} (see the [foam] table: elements, modulus_scale, shock_width_D)")]
     Foam(#[from] foam::FoamError),

@@ -36,11 +36,21 @@ pub fn material(c: &Case) -> FoamMaterial {
     }
 }
 
-/// The foam model's target.
-pub fn target(c: &Case) -> Target {
+/// The foam model's target; the foam models take no sandwich target yet (validation refuses
+/// the combination, and this says so to any other caller).
+pub fn target(c: &Case) -> Result<Target, CaseError> {
     match c.target {
-        TargetSpec::Fixed => Target::Fixed,
-        TargetSpec::Free { areal_mass } => Target::Free { areal_mass },
+        TargetSpec::Fixed => Ok(Target::Fixed),
+        TargetSpec::Free { areal_mass } => Ok(Target::Free { areal_mass }),
+        TargetSpec::Sandwich(_) => Err(no_sandwich()),
+    }
+}
+
+/// The foam models take no sandwich target yet.
+fn no_sandwich() -> CaseError {
+    CaseError::Conflict {
+        keys: "target.kind = \"sandwich\" with a foam model",
+        hint: "the foam models take no sandwich target yet: use model.kind = \"dem\"",
     }
 }
 
@@ -76,7 +86,7 @@ pub fn fe_check(c: &Case, elements: Option<usize>) -> Result<FeSetup, CaseError>
         &material(c),
         c.v0,
         column(c),
-        target(c),
+        target(c)?,
         &fe_config(c, elements),
         c.end_time,
         c.output_interval,
@@ -130,7 +140,7 @@ pub fn run_foam(c: &Case, model: ModelKind, elements: Option<usize>) -> Result<F
                 &mat,
                 c.v0,
                 column(c),
-                target(c),
+                target(c)?,
                 &cfg,
                 c.end_time,
                 c.output_interval,
@@ -146,6 +156,7 @@ pub fn run_foam(c: &Case, model: ModelKind, elements: Option<usize>) -> Result<F
                 let (rows, steps, dt) = free_analytic(c, &mat)?;
                 (rows, 0, steps, dt)
             }
+            TargetSpec::Sandwich(_) => return Err(no_sandwich()),
         },
     };
     let rows = if c.end_steady {
@@ -211,6 +222,7 @@ fn row(
         i_r: residual,
         sand_momentum: foam_momentum,
         target_contacts: u32::from(p > 0.0),
+        structure: None,
     }
 }
 
@@ -298,7 +310,7 @@ fn free_analytic(c: &Case, mat: &FoamMaterial) -> Result<(Vec<Row>, u64, f64), C
     let Height::Finite(h) = c.height else {
         unreachable!("a validated free target has a finite column")
     };
-    let tgt = target(c);
+    let tgt = target(c)?;
     let ode = foam::run_ode(mat, c.v0, h, tgt, c.output_interval)?;
     let hist = &ode.history;
     let mut rows = rows_from_history(c, hist);

@@ -11,6 +11,7 @@ pub mod initial;
 pub mod packing;
 pub mod profile;
 pub mod run;
+pub mod sandwich;
 pub mod series;
 pub mod setup;
 pub mod shock;

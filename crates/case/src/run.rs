@@ -149,6 +149,11 @@ pub struct Run {
     steady: SteadyDetector,
     done: bool,
     initial_energy: f64,
+    /// A sandwich target's structure, stepped beside the engine (its front face is the
+    /// engine's driven target plane); `None` for a rigid target.
+    pub(crate) structure: Option<foam::sandwich::Sandwich>,
+    /// The target plane's position at t = 0 [m] (the structure's front face starts there).
+    target_y0: f64,
 }
 
 /// The output cursors and accumulators of a run, for checkpoints.
@@ -201,6 +206,11 @@ impl Run {
             Height::SemiInfinite => None,
         };
         let steady = SteadyDetector::new(&case, i0);
+        let structure = match &case.target {
+            TargetSpec::Sandwich(s) => Some(foam::sandwich::Sandwich::new(s)?),
+            _ => None,
+        };
+        let target_y0 = world.target.y;
         let mut run = Run {
             case,
             world,
@@ -218,6 +228,8 @@ impl Run {
             steady,
             done: false,
             initial_energy: 0.0,
+            structure,
+            target_y0,
         };
         run.initial_energy = run.world.mechanical_energy();
         run.record_row(0.0);
@@ -271,6 +283,7 @@ impl Run {
         let mut k = 0;
         while k < max_steps && !self.done {
             self.pipe.step(&mut self.world)?;
+            self.step_structure()?;
             k += 1;
             let s = self.world.step;
             if s.is_multiple_of(self.steps_per_output) || s == self.total_steps {
@@ -293,6 +306,31 @@ impl Run {
         // Callers read the world between calls (frames, checkpoints, summaries).
         self.world.sync_tail();
         Ok(self.done)
+    }
+
+    /// A sandwich's structure over the step just taken, under the sand's force on its front
+    /// face in that step (the same force the sand's momentum lost, so momentum passes exactly);
+    /// the engine's target plane then moves with the front face for the next step.
+    fn step_structure(&mut self) -> Result<(), CaseError> {
+        let Some(s) = &mut self.structure else {
+            return Ok(());
+        };
+        let w = &mut self.world;
+        // The sand's x2 force on the plane is negative when it pushes along −x2.
+        let pressure = -w.target.force / self.area;
+        s.advance(w.params().dt, pressure);
+        let (x, v) = s.front();
+        w.target.y = self.target_y0 + x;
+        w.target.v = v;
+        if let Some(e) = s.collapsed() {
+            return Err(CaseError::CoreCollapsed {
+                step: w.step,
+                element: e,
+                pressure,
+                limit: s.spec().core.modulus * (1.0 - s.spec().core.densification_strain),
+            });
+        }
+        Ok(())
     }
 
     /// The energy guard, run at every output row: the closed system's mechanical energy must
@@ -370,6 +408,7 @@ impl Run {
             i_r: -w.momentum_towards_target() / self.area,
             sand_momentum: -w.momentum().y / self.area,
             target_contacts: w.out.target_contacts,
+            structure: self.structure.as_ref().map(crate::sandwich::row),
         });
     }
 
@@ -419,7 +458,12 @@ impl Run {
             i0: self.i0,
             interval_t_bar: self.steps_per_output as f64 * w.params().dt / self.case.t_bar_unit(),
         };
-        summarise(&self.case, &self.rows, &self.profiles, &info)
+        let mut s = summarise(&self.case, &self.rows, &self.profiles, &info);
+        if let (Some(st), Some(i0)) = (&self.structure, self.i0) {
+            let ke0 = self.initial_energy / self.area;
+            s.sandwich = Some(crate::sandwich::summary(st, i0, ke0, self.case.v0));
+        }
+        s
     }
 }
 
@@ -477,6 +521,8 @@ pub fn summarise(c: &Case, rows: &[Row], profiles: &[Profile], info: &RunInfo) -
     let mt = match c.target {
         TargetSpec::Fixed => None,
         TargetSpec::Free { areal_mass } => Some(areal_mass),
+        // The structure's whole areal mass: M̄ of the rigid target it tends to.
+        TargetSpec::Sandwich(s) => Some(s.areal_mass()),
     };
     let last = rows.last();
     let n = info.n_particles;
@@ -523,6 +569,7 @@ pub fn summarise(c: &Case, rows: &[Row], profiles: &[Profile], info: &RunInfo) -
         },
         simulated_height_over_D: c.simulated_height() / d,
         W_over_D: c.width / d,
+        sandwich: None,
     }
 }
 
@@ -589,4 +636,7 @@ pub struct Summary {
     pub simulated_height_over_D: f64,
     /// W/D.
     pub W_over_D: f64,
+    /// A sandwich target's keys (docs/physics.md §10); absent for a rigid target.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub sandwich: Option<crate::sandwich::SandwichSummary>,
 }

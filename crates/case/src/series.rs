@@ -37,6 +37,28 @@ pub struct Row {
     pub sand_momentum: f64,
     /// Discs touching the target.
     pub target_contacts: u32,
+    /// A sandwich target's state (docs/physics.md §10); `None` for a rigid target.
+    #[serde(skip)]
+    pub structure: Option<StructureRow>,
+}
+
+/// A sandwich target's state at an output row, per unit area; velocities positive along the
+/// sand's motion (−x2), like `target_velocity`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StructureRow {
+    /// Front face velocity [m/s].
+    pub front_velocity: f64,
+    /// Back face velocity [m/s].
+    pub back_velocity: f64,
+    /// Core compression h_c − (x_front − x_back) [m].
+    pub core_compression: f64,
+    /// Impulse of the sand on the front face [N·s/m²] (equal to `It`).
+    pub i_front: f64,
+    /// Impulse that reached the back face's support (supported) or the back face's momentum
+    /// (free) [N·s/m²].
+    pub i_back: f64,
+    /// Energy dissipated in the core [J/m²].
+    pub core_energy: f64,
 }
 
 /// Mean of p̄ over the rows whose output interval lies inside the window [a, b] (in t̄).

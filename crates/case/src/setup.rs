@@ -83,6 +83,8 @@ pub fn build_world(case: &Case, positions: &[[f64; 2]]) -> Result<World, CaseErr
         TargetSpec::Free { areal_mass } => TargetKind::Free {
             mass: areal_mass * case.width * case.thickness,
         },
+        // The front face moves with the structure, which `Run` steps beside the engine.
+        TargetSpec::Sandwich(_) => TargetKind::Driven,
     };
     let spec = WorldSpec {
         disc: Disc {

@@ -137,6 +137,50 @@ pub enum TargetKindFile {
     Fixed,
     /// Free rigid target of areal mass M_t (problem B).
     Free,
+    /// A sandwich structure: front face, crushable core (`[core]`), back face free or
+    /// supported (docs/physics.md §10).
+    Sandwich,
+}
+
+/// What holds a sandwich's back face.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BackFile {
+    /// Nothing.
+    Free,
+    /// A rigid support behind the back face.
+    Supported,
+}
+
+/// `[core]`: a sandwich target's crushable core (docs/physics.md §10).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CoreFile {
+    /// h_c [m].
+    pub thickness: f64,
+    /// ρ_c [kg/m³].
+    pub density: f64,
+    /// σ_c [Pa].
+    pub crush_stress: f64,
+    /// ε_D,c.
+    pub densification_strain: f64,
+    /// E_c [Pa].
+    pub modulus: f64,
+    /// 1D elements of the core.
+    pub elements: usize,
+}
+
+impl Default for CoreFile {
+    fn default() -> Self {
+        CoreFile {
+            thickness: 0.01,
+            density: 100.0,
+            crush_stress: 2.0e6,
+            densification_strain: 0.8,
+            modulus: 1.0e9,
+            elements: 200,
+        }
+    }
 }
 
 /// `[target]`.
@@ -155,6 +199,15 @@ pub struct TargetFile {
     /// M_t [kg/m²], free targets.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub areal_mass: Option<f64>,
+    /// m_f [kg/m²], sandwich targets.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub front_areal_mass: Option<f64>,
+    /// m_b [kg/m²], sandwich targets.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub back_areal_mass: Option<f64>,
+    /// "free" or "supported", sandwich targets.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub back: Option<BackFile>,
 }
 
 impl Default for TargetFile {
@@ -165,6 +218,9 @@ impl Default for TargetFile {
             friction: 0.7,
             mass_ratio: None,
             areal_mass: None,
+            front_areal_mass: None,
+            back_areal_mass: None,
+            back: None,
         }
     }
 }
@@ -322,6 +378,9 @@ pub struct CaseFile {
     pub model: ModelFile,
     /// `[foam]`.
     pub foam: FoamFile,
+    /// `[core]`, with `target.kind = "sandwich"` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub core: Option<CoreFile>,
 }
 
 /// Height of a validated column.
@@ -343,6 +402,8 @@ pub enum TargetSpec {
         /// M_t [kg/m²].
         areal_mass: f64,
     },
+    /// A sandwich structure (docs/physics.md §10).
+    Sandwich(foam::sandwich::SandwichSpec),
 }
 
 /// A validated case: SI units, every derived value resolved.

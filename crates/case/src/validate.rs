@@ -8,8 +8,8 @@
 
 use crate::error::CaseError;
 use crate::spec::{
-    Case, CaseFile, ColumnFile, EndFile, FoamFile, Height, HeightFile, ModelKind, ParticlesFile,
-    RunFile, Sides, TargetFile, TargetKindFile, TargetSpec,
+    BackFile, Case, CaseFile, ColumnFile, EndFile, FoamFile, Height, HeightFile, ModelKind,
+    ParticlesFile, RunFile, Sides, TargetFile, TargetKindFile, TargetSpec,
 };
 
 fn bad(name: &'static str, value: f64, allowed: &str) -> CaseError {
@@ -78,6 +78,7 @@ impl CaseFile {
         validate_contact_laws(&f)?;
         let col = validate_column(&f.column, f.velocity_scale(), &p, f.target.kind)?;
         let target = validate_target(&mut f.target, col.ms, f.column.sides)?;
+        let target = sandwich(&f, target)?;
         let t_unit = p.d / col.v0;
         let run = validate_run(&f.run, p.d, col.v0, col.height)?;
         validate_foam(&f.foam, col.rel)?;
@@ -242,7 +243,9 @@ fn column_height(
         (None, None) => match target {
             TargetKindFile::Fixed => Height::SemiInfinite,
             // The paper's problem B column: M_s = 135 kg/m².
-            TargetKindFile::Free => Height::Finite(135.0 / (rel * rho_s)),
+            TargetKindFile::Free | TargetKindFile::Sandwich => {
+                Height::Finite(135.0 / (rel * rho_s))
+            }
         },
     };
     // case.toml records H in D: a height from an areal mass must also be finite and >= 1 D.
@@ -272,7 +275,34 @@ fn validate_target(
     ms: Option<f64>,
     sides: Sides,
 ) -> Result<TargetSpec, CaseError> {
+    let sandwich_keys =
+        t.front_areal_mass.is_some() || t.back_areal_mass.is_some() || t.back.is_some();
+    if t.kind != TargetKindFile::Sandwich && sandwich_keys {
+        return Err(CaseError::Conflict {
+            keys: "target.front_areal_mass/back_areal_mass/back without target.kind = \"sandwich\"",
+            hint: "set target.kind = \"sandwich\" or remove the sandwich keys",
+        });
+    }
     match t.kind {
+        TargetKindFile::Sandwich => {
+            if t.mass_ratio.is_some() || t.areal_mass.is_some() {
+                return Err(CaseError::Conflict {
+                    keys: "target.mass_ratio/target.areal_mass with target.kind = \"sandwich\"",
+                    hint: "give the faces' masses as target.front_areal_mass and target.back_areal_mass",
+                });
+            }
+            if ms.is_none() {
+                return Err(CaseError::Conflict { keys: "target.kind = \"sandwich\" and column.height = \"semi-infinite\"", hint: "a sandwich target needs a finite column: set column.height (in D) or column.areal_mass" });
+            }
+            if sides == Sides::Open {
+                return Err(CaseError::Conflict {
+                    keys: "target.kind = \"sandwich\" and column.sides = \"open\"",
+                    hint: "a sandwich spans the column's width: use side walls or periodic sides",
+                });
+            }
+            // The structure itself is checked with [core], in `sandwich`.
+            Ok(TargetSpec::Fixed)
+        }
         TargetKindFile::Fixed => {
             if t.mass_ratio.is_some() || t.areal_mass.is_some() {
                 return Err(CaseError::Conflict {
@@ -298,6 +328,63 @@ fn validate_target(
             Ok(TargetSpec::Free { areal_mass: mt })
         }
     }
+}
+
+/// A sandwich target from `[target]` and `[core]` (`target` as `validate_target` left it), or
+/// the error naming what is missing or misplaced. The foam models take no sandwich yet.
+fn sandwich(f: &CaseFile, target: TargetSpec) -> Result<TargetSpec, CaseError> {
+    let t = &f.target;
+    if t.kind != TargetKindFile::Sandwich {
+        if f.core.is_some() {
+            return Err(CaseError::Conflict {
+                keys: "[core] without target.kind = \"sandwich\"",
+                hint: "set target.kind = \"sandwich\" or remove the [core] section",
+            });
+        }
+        return Ok(target);
+    }
+    let Some(core) = &f.core else {
+        return Err(CaseError::Conflict {
+            keys: "target.kind = \"sandwich\" without [core]",
+            hint: "add a [core] section (thickness, density, crush_stress, densification_strain, modulus, elements)",
+        });
+    };
+    if f.model.kind != ModelKind::Dem {
+        return Err(CaseError::Conflict {
+            keys: "target.kind = \"sandwich\" with a foam model.kind",
+            hint: "the foam models take no sandwich target yet: use model.kind = \"dem\"",
+        });
+    }
+    let need = |v: Option<f64>, key: &'static str| {
+        v.ok_or(CaseError::Conflict {
+            keys: key,
+            hint: "a sandwich needs both faces' areal masses [kg/m²]",
+        })
+    };
+    let spec = foam::sandwich::SandwichSpec {
+        front_areal_mass: need(
+            t.front_areal_mass,
+            "target.kind = \"sandwich\" without target.front_areal_mass",
+        )?,
+        back_areal_mass: need(
+            t.back_areal_mass,
+            "target.kind = \"sandwich\" without target.back_areal_mass",
+        )?,
+        back: match t.back.unwrap_or(BackFile::Free) {
+            BackFile::Free => foam::sandwich::Back::Free,
+            BackFile::Supported => foam::sandwich::Back::Supported,
+        },
+        core: foam::sandwich::CoreSpec {
+            thickness: core.thickness,
+            density: core.density,
+            crush_stress: core.crush_stress,
+            densification_strain: core.densification_strain,
+            modulus: core.modulus,
+            elements: core.elements,
+        },
+    };
+    spec.validate()?;
+    Ok(TargetSpec::Sandwich(spec))
 }
 
 /// M_t [kg/m²] of a free target over a column of areal mass `ms`.

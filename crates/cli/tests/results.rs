@@ -38,9 +38,15 @@ fn rejudge(scale: &str) {
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
-    let sweeps: Vec<&str> = err.lines().filter(|l| l.contains("finished before")).collect();
+    let sweeps: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains("finished before"))
+        .collect();
     assert!(sweeps.len() >= 10, "{err}");
-    assert!(sweeps.iter().all(|l| l.contains(" 0 to run")), "a committed run is missing: {err}");
+    assert!(
+        sweeps.iter().all(|l| l.contains(" 0 to run")),
+        "a committed run is missing: {err}"
+    );
     let mut figures = 0;
     for e in std::fs::read_dir(results().join(scale)).unwrap() {
         let fig = e.unwrap().path();

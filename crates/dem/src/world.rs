@@ -382,7 +382,8 @@ impl World {
     /// has gone unstable.
     pub fn mechanical_energy(&self) -> f64 {
         let target = match self.target.kind {
-            TargetKind::Fixed => 0.0,
+            // A driven plane's energy is its owner's to count.
+            TargetKind::Fixed | TargetKind::Driven => 0.0,
             TargetKind::Free { mass } => 0.5 * mass * self.target.v * self.target.v,
         };
         self.kinetic_energy() + self.rotational_energy() + self.elastic_energy() + target

@@ -138,7 +138,7 @@ fn the_engine_steps_a_free_target_exactly_as_velocity_verlet_prescribes() {
 fn gamma_rel(w: &World) -> f64 {
     let c = w.walls.target_model.damp;
     match w.target.kind {
-        TargetKind::Fixed => c / w.params().mass,
+        TargetKind::Fixed | TargetKind::Driven => c / w.params().mass,
         TargetKind::Free { mass } => c * (w.params().mass + mass) / (w.params().mass * mass),
     }
 }

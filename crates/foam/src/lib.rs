@@ -10,7 +10,10 @@
 //! * [`ode`]: the plastic-collision model of §4.4 (Eqs. 21a–c), integrated by RK4, with its
 //!   analytic solution;
 //! * [`fe`]: a 1D Lagrangian finite-element model of the foam (Appendix A) hitting a fixed
-//!   or free rigid target through a compression-only contact.
+//!   or free rigid target through a compression-only contact;
+//! * [`sandwich`]: the sandwich structure a column may strike (front face, crushable core as
+//!   a 1D Lagrangian column, free or supported back face), with the closed forms of its
+//!   stage-II response.
 //!
 //! No I/O, no clock, no environment; bad input gives a [`FoamError`], never a panic.
 //!
@@ -51,6 +54,7 @@ pub mod fe;
 pub mod history;
 pub mod ode;
 pub mod params;
+pub mod sandwich;
 
 pub use error::FoamError;
 pub use fe::{fe_setup, run_fe, FeConfig, FeSetup};

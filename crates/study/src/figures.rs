@@ -70,6 +70,17 @@ pub fn caption(c: &Case) -> String {
             "free target M̄ = {}",
             fmt_num(areal_mass / c.areal_mass().unwrap_or(f64::NAN))
         ),
+        TargetSpec::Sandwich(s) => format!(
+            "sandwich target (m_f = {}, m_b = {} kg/m², core {} mm, σ_c = {} MPa, back {})",
+            fmt_num(s.front_areal_mass),
+            fmt_num(s.back_areal_mass),
+            fmt_num(1e3 * s.core.thickness),
+            fmt_num(1e-6 * s.core.crush_stress),
+            match s.back {
+                foam::sandwich::Back::Free => "free",
+                foam::sandwich::Back::Supported => "supported",
+            }
+        ),
     };
     let w = c.width / d;
     let scale = if w >= 500.0 {
@@ -474,7 +485,51 @@ pub fn run_figures(
     out.extend(velocity_figure(c, &curves)?);
     out.extend(profiles_figure(c, profiles)?);
     out.extend(shock_figure(c, profiles)?);
+    out.extend(sandwich_figure(c, &curves[0])?);
     Ok(out)
+}
+
+/// A sandwich target's faces and core against t̂: both faces' velocities over v₀, the core's
+/// compression over h_c and the impulse that reached the back face (or its support) over I₀.
+pub fn sandwich_figure(c: &Case, main: &Curve) -> Result<Option<FigureFile>> {
+    let (TargetSpec::Sandwich(s), Some(ms)) = (c.target, c.areal_mass()) else {
+        return Ok(None);
+    };
+    let i0 = ms * c.v0;
+    let mut f = new_figure(
+        "Sandwich target: faces and core",
+        "t̂ = t v₀/H  [–]",
+        "[–]",
+        c,
+    );
+    let pick = |g: &dyn Fn(&case::series::StructureRow) -> f64| {
+        thinned(main, |r| Some((r.t_hat?, g(r.structure.as_ref()?))))
+    };
+    f.series.push(Series::line(
+        "front face v/v₀",
+        pick(&|x| x.front_velocity / c.v0),
+    ));
+    f.series.push(Series::line(
+        "back face v/v₀",
+        pick(&|x| x.back_velocity / c.v0),
+    ));
+    f.series.push(Series::line(
+        "core compression / h_c",
+        pick(&|x| x.core_compression / s.core.thickness),
+    ));
+    f.series.push(Series::dashed(
+        match s.back {
+            foam::sandwich::Back::Free => "back face momentum / I₀",
+            foam::sandwich::Back::Supported => "impulse on the support / I₀",
+        },
+        pick(&|x| x.i_back / i0),
+    ));
+    f.legend = LegendPosition::UpperLeft;
+    Ok(Some(FigureFile {
+        file: "figures/sandwich.png".into(),
+        caption: "Sandwich target against t̂: both faces' velocities over v₀, the core's compression over its thickness, and the momentum that reached the back face or its support over I₀.".into(),
+        png: viz::line_figure(&f)?,
+    }))
 }
 
 /// The figure of `sandslug compare`: p̄ vs t̄ for a fixed target (Fig. 5b), Ī_t vs t̂ for a
@@ -482,7 +537,7 @@ pub fn run_figures(
 pub fn compare_figure(c: &Case, curves: &[Curve]) -> Result<FigureFile> {
     let mut f = match c.target {
         TargetSpec::Fixed => pressure_figure(c, curves)?,
-        TargetSpec::Free { .. } => match impulse_figure(c, curves)? {
+        TargetSpec::Free { .. } | TargetSpec::Sandwich(_) => match impulse_figure(c, curves)? {
             Some(f) => f,
             None => pressure_figure(c, curves)?,
         },

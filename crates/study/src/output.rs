@@ -59,9 +59,14 @@ fn opt(v: Option<f64>) -> String {
 
 /// `timeseries.csv`: one row per output interval.
 pub fn timeseries_csv(rows: &[Row]) -> String {
-    let mut s = String::from("t,t_bar,p,p_bar,It,It_over_I0,ke,ke_rot,t_hat,target_velocity,target_position,IR,sand_momentum,target_contacts\n");
+    let sandwich = rows.iter().any(|r| r.structure.is_some());
+    let mut s = String::from("t,t_bar,p,p_bar,It,It_over_I0,ke,ke_rot,t_hat,target_velocity,target_position,IR,sand_momentum,target_contacts");
+    if sandwich {
+        s.push_str(",front_velocity,back_velocity,core_compression,I_front,I_back,core_energy");
+    }
+    s.push('\n');
     for r in rows {
-        let _ = writeln!(
+        let _ = write!(
             s,
             "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.t,
@@ -79,6 +84,27 @@ pub fn timeseries_csv(rows: &[Row]) -> String {
             r.sand_momentum,
             r.target_contacts
         );
+        if sandwich {
+            let x = r.structure.unwrap_or(case::series::StructureRow {
+                front_velocity: f64::NAN,
+                back_velocity: f64::NAN,
+                core_compression: f64::NAN,
+                i_front: f64::NAN,
+                i_back: f64::NAN,
+                core_energy: f64::NAN,
+            });
+            let _ = write!(
+                s,
+                ",{},{},{},{},{},{}",
+                x.front_velocity,
+                x.back_velocity,
+                x.core_compression,
+                x.i_front,
+                x.i_back,
+                x.core_energy
+            );
+        }
+        s.push('\n');
     }
     s
 }

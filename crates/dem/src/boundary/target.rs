@@ -1,6 +1,6 @@
-//! The target: a rigid plane at x2 = x_t, fixed (problem A, C) or free to translate in x2 under
+//! The target: a rigid plane at x2 = x_t, fixed (problem A, C), free to translate in x2 under
 //! the sand's contact forces alone (problem B), advanced with the same velocity Verlet as the
-//! discs.
+//! discs, or driven by a structure outside the engine (a sandwich's front face).
 
 /// Fixed or free target.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -12,6 +12,11 @@ pub enum TargetKind {
         /// Mass of the target body [kg].
         mass: f64,
     },
+    /// Moved by its owner: the plane is the face of a structure that the engine does not
+    /// integrate (a sandwich's front face, `case` crate). The owner reads the sand's force
+    /// after each step and sets the plane's position and velocity for the next; the engine
+    /// neither kicks nor drifts it.
+    Driven,
 }
 
 /// State of the target plane.
@@ -60,7 +65,8 @@ impl Target {
     /// Momentum of the target in x2 [kg·m/s].
     pub fn momentum(&self) -> f64 {
         match self.kind {
-            TargetKind::Fixed => 0.0,
+            // A driven plane's momentum is its owner's to count.
+            TargetKind::Fixed | TargetKind::Driven => 0.0,
             TargetKind::Free { mass } => mass * self.v,
         }
     }
