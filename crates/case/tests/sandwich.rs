@@ -75,6 +75,62 @@ fn a_rigid_core_behaves_as_the_free_rigid_target_of_the_same_mass() {
 }
 
 #[test]
+fn a_soft_core_lets_the_front_face_alone_take_the_early_impulse() {
+    // σ_c = 10⁵ Pa, three orders below the sand's pressure; E_c = 10¹¹ Pa, so that the
+    // densified core carries the load once crushed; ρ_c = 1 kg/m³, so that the crushed core
+    // that moves with the face (0.01 kg/m² in all) does not add to its mass.
+    let soft = CoreFile {
+        crush_stress: 1.0e5,
+        modulus: 1.0e11,
+        density: 1.0,
+        elements: 50,
+        ..CoreFile::default()
+    };
+    let f = sandwich(soft, BackFile::Supported);
+    let (r, _) = run(&f);
+    let mut b = f.clone();
+    b.target.kind = TargetKindFile::Free;
+    b.target.front_areal_mass = None;
+    b.target.back_areal_mass = None;
+    b.target.back = None;
+    b.target.areal_mass = Some(3.0);
+    b.core = None;
+    let (face, _) = run(&b);
+    // The same column on a rigid target of the whole structure's mass.
+    b.target.areal_mass = Some(3.0 + 3.0 + 0.01);
+    let (whole, _) = run(&b);
+    // Early: while the crush is below half of what the core can take, ε_D,c h_c / 2.
+    let early: Vec<(f64, f64, f64)> = r
+        .rows
+        .iter()
+        .zip(face.rows.iter().zip(&whole.rows))
+        .skip(1)
+        .take_while(|(x, _)| x.structure.unwrap().core_compression < 0.5 * 0.8 * 0.01)
+        .map(|(x, (y, z))| {
+            (
+                x.it_over_i0.unwrap(),
+                y.it_over_i0.unwrap(),
+                z.it_over_i0.unwrap(),
+            )
+        })
+        .collect();
+    assert!(early.len() >= 5, "{} early rows", early.len());
+    // The sandwich follows the target of the front face's mass, not the target of the whole
+    // structure's: the soft core passes almost no load to the back face. (Row by row the two
+    // runs differ by a few per cent from the granular flow's sensitivity to the one-step lag of
+    // the plane, so the test asks which of the two targets the sandwich is nearer.)
+    let late = &early[early.len() / 2..];
+    for (k, (a, f, w)) in late.iter().enumerate() {
+        assert!(
+            (a - f).abs() < (a - w).abs(),
+            "row {k}: {a} nearer {w} (whole) than {f} (face)"
+        );
+    }
+    let (a, f, w) = late[late.len() - 1];
+    eprintln!("Ī_t at the end of the early window: sandwich {a:.4}, front face alone {f:.4}, whole structure {w:.4}");
+}
+
+#[test]
 fn the_sand_and_the_structure_exchange_momentum_exactly() {
     let core = CoreFile {
         crush_stress: 2.0e7,
