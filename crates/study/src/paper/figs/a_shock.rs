@@ -6,7 +6,8 @@ use crate::paper::claims::{g, spearman, Claim};
 use crate::paper::data::{xy, Rec, Select};
 use crate::paper::{Ctx, FigOut};
 use anyhow::{bail, Result};
-use case::profile::{shock_width, Strip};
+use case::profile::Strip;
+use case::shock::averaged_shock_width;
 use viz::LegendPosition;
 
 /// Profiles of a run: (t̄, strips) nearest to each requested time.
@@ -80,16 +81,24 @@ pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
             );
             f.series.push(line(format!("t̄ = {}", g(*t)), pts, i, 2));
         }
-        let all_t: Vec<f64> = z
-            .a_profiles
-            .iter()
-            .copied()
-            .filter(|&t| t >= z.a_window[0] && t <= z.a_window[1])
-            .collect();
-        let ws: Vec<f64> = profiles_at(&rec, &all_t)?
-            .iter()
-            .filter_map(|(_, s)| shock_width(s))
-            .collect();
+        // The width of each half of the steady window, each from its profiles averaged in the
+        // front's frame (docs/physics.md §5.3): single profiles hold 3–6 discs per strip at
+        // W = 50 D, too few to read a width off one.
+        let [a, b] = z.a_window;
+        let mid = 0.5 * (a + b);
+        let halves = [(a, mid), (mid, b)].map(|(lo, hi)| {
+            let times: Vec<f64> = z
+                .a_profiles
+                .iter()
+                .copied()
+                .filter(|&t| t >= lo && t <= hi)
+                .collect();
+            profiles_at(&rec, &times).map(|ps| {
+                averaged_shock_width(ps.iter().map(|(_, s)| s.as_slice())).unwrap_or(f64::NAN)
+            })
+        });
+        let [first, second] = halves;
+        let ws = vec![first?, second?];
         widths.push((e, rec.num("shock_width_over_D"), ws));
         let xm = (front * 1.5).max(10.0);
         f.x_range = Some((0.0, xm));
@@ -100,11 +109,16 @@ pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
         files.push(ctx.png("7", name, &f)?);
     }
     let (w_hi, w_lo) = (widths[0].1, widths[1].1);
+    // Larger over smaller of the two halves' widths (NaN when one has none).
     let spread = |ws: &[f64]| {
-        let (mn, mx) = ws
-            .iter()
-            .fold((INF, 0.0f64), |(a, b), &w| (a.min(w), b.max(w)));
-        mx / mn
+        if ws.iter().all(|w| w.is_finite() && *w > 0.0) {
+            let (mn, mx) = ws
+                .iter()
+                .fold((INF, 0.0f64), |(a, b), &w| (a.min(w), b.max(w)));
+            mx / mn
+        } else {
+            f64::NAN
+        }
     };
     let s_hi = spread(&widths[0].2);
     let s_lo = spread(&widths[1].2);
@@ -127,12 +141,13 @@ pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
         ),
         Claim::new(
             "P4",
-            "the shock keeps a steady width: largest/smallest width over the profiles in the window",
+            "the shock keeps a steady width: larger/smaller of the widths of the window's two halves (each from its profiles averaged in the front's frame)",
             format!("e = 0.99: {}, e = {e_lo}: {}", g(s_hi), g(s_lo)),
             "the width remains approximately constant",
             "ratio ≤ 1.5 for both",
             (s_hi.is_finite() && s_lo.is_finite()).then_some(s_hi <= 1.5 && s_lo <= 1.5),
-        ),
+        )
+        .because("the paper's \"approximately constant\": a drift of the width by half between the halves would be a growing shock, not a steady one"),
     ];
     Ok(FigOut::new(
         "strip profiles ⟨v2⟩(x2) at three times, e = 0.99 and e = 0.5",
