@@ -243,7 +243,8 @@ impl Run {
         match (&mut self.structure, ns) {
             (None, 0) => {}
             (Some(s), _) if ns > 0 => {
-                *s = foam::sandwich::Sandwich::decode(s.spec(), &data)?;
+                *s = foam::sandwich::Sandwich::decode(s.spec(), &data)
+                    .map_err(|e| bad(format!("the sandwich's state does not fit its case: {e}")))?;
             }
             _ => {
                 return Err(bad(

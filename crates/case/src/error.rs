@@ -324,6 +324,10 @@ pub enum CaseError {
     #[error(transparent)]
     Engine(#[from] dem::DemError),
 
+    /// A sandwich target's `[target]`/`[core]` value out of range (the message names the key).
+    #[error("{0}")]
+    Sandwich(foam::FoamError),
+
     /// A sandwich core element collapsed (its length reached zero) after it densified.
     #[error(
         "step {step}: core element {element} of the sandwich collapsed under {pressure:.3e} Pa; \

@@ -207,7 +207,9 @@ impl Run {
         };
         let steady = SteadyDetector::new(&case, i0);
         let structure = match &case.target {
-            TargetSpec::Sandwich(s) => Some(foam::sandwich::Sandwich::new(s)?),
+            TargetSpec::Sandwich(s) => {
+                Some(foam::sandwich::Sandwich::new(s).map_err(CaseError::Sandwich)?)
+            }
             _ => None,
         };
         let target_y0 = world.target.y;

@@ -383,7 +383,7 @@ fn sandwich(f: &CaseFile, target: TargetSpec) -> Result<TargetSpec, CaseError> {
             elements: core.elements,
         },
     };
-    spec.validate()?;
+    spec.validate().map_err(CaseError::Sandwich)?;
     Ok(TargetSpec::Sandwich(spec))
 }
 
