@@ -143,7 +143,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
             blocks::<L>(
                 blk,
                 list,
-                (base, gbase, n, rows, np),
+                (base, gbase, np),
                 (start, end),
                 (x, y, vx, vy, omega),
                 (fx, fy, tq, untouched),
@@ -166,7 +166,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
 unsafe fn blocks<L: Lanes>(
     blk: &mut Block,
     list: &mut ListChunk,
-    (base, gbase, n, rows, np): (usize, usize, usize, usize, usize),
+    (base, gbase, np): (usize, usize, usize),
     (start, end): (usize, usize),
     (x, y, vx, vy, omega): Kinematics,
     (fx, fy, tq, untouched): Shares,
@@ -174,7 +174,6 @@ unsafe fn blocks<L: Lanes>(
     g: &Geometry,
     st: &mut PairStat,
 ) {
-    let _ = (n, rows);
     // The row being summed (array index; none yet) and its sums so far: the disc's sum over its
     // touching entries in list order, added to its share once the next row's first touching
     // entry (or the end of the chunk) is reached, as the scalar pass adds it at the end of the
