@@ -166,7 +166,8 @@ enum Command {
     },
     /// Redraw a figure of the paper from built-in sweeps and check the claims it bears on.
     Paper {
-        /// 5b, 7, 8a, 8b, 8c, 9a, 9b, 13, 14a, 14b, 15, 16, 17a, 17b, 19a, 19b, or all.
+        /// 5b, 7, 8a, 8b, 8c, 9a, 9b, 13, 14a, 14b, 15, 16, 17a, 17b, 19a, 19b, all, or several
+        /// separated by commas (e.g. 7,8a,8b,8c).
         fig: String,
         /// quick (minutes per figure on 2 cores), quick-walls (quick with the paper's side-wall
         /// friction μ = 0.7), paper (the paper's sizes) or tiny (tests).

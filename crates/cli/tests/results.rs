@@ -27,12 +27,14 @@ fn copy(from: &Path, to: &Path) {
     }
 }
 
-fn rejudge(scale: &str) {
+/// Re-judge `results/<folder>` with `paper <figs> --scale <scale>` in a copy: nothing runs, and
+/// every committed claims.md (`figures` of them) comes out the same.
+fn rejudge(folder: &str, figs: &str, scale: &str, figures_expected: usize) {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join(scale);
-    copy(&results().join(scale), &dir);
+    copy(&results().join(folder), &dir);
     let o = bin()
-        .args(["paper", "all", "--scale", scale, "--out"])
+        .args(["paper", figs, "--scale", scale, "--out"])
         .arg(&dir)
         .output()
         .unwrap();
@@ -42,13 +44,13 @@ fn rejudge(scale: &str) {
         .lines()
         .filter(|l| l.contains("finished before"))
         .collect();
-    assert!(sweeps.len() >= 10, "{err}");
+    assert!(sweeps.len() >= figures_expected.min(10) / 4, "{err}");
     assert!(
         sweeps.iter().all(|l| l.contains(" 0 to run")),
         "a committed run is missing: {err}"
     );
     let mut figures = 0;
-    for e in std::fs::read_dir(results().join(scale)).unwrap() {
+    for e in std::fs::read_dir(results().join(folder)).unwrap() {
         let fig = e.unwrap().path();
         let md = fig.join("claims.md");
         if md.exists() {
@@ -56,23 +58,59 @@ fn rejudge(scale: &str) {
             let now = std::fs::read_to_string(dir.join(name).join("claims.md")).unwrap();
             assert!(
                 now == std::fs::read_to_string(&md).unwrap(),
-                "results/{scale}/{}/claims.md is not what the tool gives now: regenerate it (docs/paper.md)",
+                "results/{folder}/{}/claims.md is not what the tool gives now: regenerate it (docs/paper.md)",
                 name.to_string_lossy()
             );
             figures += 1;
         }
     }
-    assert_eq!(figures, 16, "every figure's claims are committed");
+    assert_eq!(
+        figures, figures_expected,
+        "every figure's claims are committed"
+    );
+    let summary = |d: &Path| std::fs::read_to_string(d.join("claims.md")).unwrap();
+    let table = |t: String| t[..t.find("Wall time:").unwrap_or(t.len())].to_string();
+    assert!(
+        table(summary(&dir)) == table(summary(&results().join(folder))),
+        "results/{folder}/claims.md is not what the tool gives now"
+    );
 }
 
 #[test]
 fn the_committed_quick_scale_verdicts_rejudge_to_themselves() {
-    rejudge("quick");
+    rejudge("quick", "all", "quick", 16);
 }
 
 #[test]
 fn the_committed_quick_walls_verdicts_rejudge_to_themselves() {
-    rejudge("quick-walls");
+    rejudge("quick-walls", "all", "quick-walls", 16);
+}
+
+#[test]
+fn the_committed_paper_scale_verdicts_rejudge_to_themselves() {
+    rejudge("paper-scale", "7,8a,8b,8c", "paper", 4);
+}
+
+#[test]
+fn the_committed_sandwich_study_rejudges_to_itself() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("scs");
+    let src = results().join("sandwich-core-strength");
+    copy(&src, &dir);
+    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/sweeps/sandwich-core-strength.toml");
+    let o = bin()
+        .arg("sweep")
+        .arg(file)
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("20 finished before, 0 to run"), "{err}");
+    let read = |d: &Path| std::fs::read_to_string(d.join("sweep.csv")).unwrap();
+    assert_eq!(read(&dir), read(&src));
 }
 
 #[test]

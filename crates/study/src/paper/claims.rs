@@ -46,6 +46,9 @@ pub struct Claim {
     /// Where the tolerance comes from: the paper's words or figure, its own model, or measured
     /// scatter.
     pub reason: String,
+    /// The run that sets the measured maximum or minimum (`<sweep>/<point folder>` under
+    /// `runs/`), or empty when no single run decides.
+    pub decided_by: String,
     /// Holds, does not hold, or could not be evaluated (`None`: a run is missing).
     pub holds: Option<bool>,
 }
@@ -69,7 +72,23 @@ impl Claim {
             paper: paper.into(),
             tolerance: tolerance.into(),
             reason: String::new(),
+            decided_by: String::new(),
             holds,
+        }
+    }
+
+    /// The same check with the run that sets its maximum or minimum.
+    pub fn by(mut self, run: impl Into<String>) -> Claim {
+        self.decided_by = run.into();
+        self
+    }
+
+    /// What the runs gave, with the deciding run where there is one.
+    pub fn measured_text(&self) -> String {
+        if self.decided_by.is_empty() {
+            self.measured.clone()
+        } else {
+            format!("{} (set by `{}`)", self.measured, self.decided_by)
         }
     }
 
@@ -209,7 +228,7 @@ pub fn table_md(claims: &[Claim], with_figure: bool) -> String {
             "| {} |{fig} {} | {} | {} | {} | {} | **{}** |",
             c.id,
             md(&c.check),
-            md(&c.measured),
+            md(&c.measured_text()),
             md(&c.paper),
             md(&c.tolerance),
             if c.reason.is_empty() {

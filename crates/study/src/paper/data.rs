@@ -101,6 +101,17 @@ impl<'a> Rec<'a> {
         self.get(key).unwrap_or(f64::NAN)
     }
 
+    /// The run's name in the claims tables: `<sweep>/<point folder>` (under `runs/`).
+    pub fn name(&self) -> String {
+        let sweep = self
+            .done
+            .dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        format!("{sweep}/{}", self.p.dir_name)
+    }
+
     /// The model ("dem", "foam-fe", "foam-analytic").
     pub fn model(&self) -> String {
         if let Some(m) = self.s.text("model") {
@@ -157,6 +168,18 @@ impl<'a> Select<'a> for Vec<Rec<'a>> {
     fn with(&self, key: &str, v: f64) -> Vec<Rec<'a>> {
         self.iter().filter(|r| r.is(key, v)).copied().collect()
     }
+}
+
+/// The name ([`Rec::name`]) of the first run whose `key` (axis or summary number) is `x`,
+/// compared to 1e-9; empty when none is.
+pub fn name_at(recs: &[Rec], key: &str, x: f64) -> String {
+    recs.iter()
+        .find(|r| {
+            let v = r.num(key);
+            v == x || (v - x).abs() <= 1e-9 * x.abs().max(1e-300)
+        })
+        .map(Rec::name)
+        .unwrap_or_default()
 }
 
 /// (x, y) pairs of runs sorted by x, skipping non-finite ones.

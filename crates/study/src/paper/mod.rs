@@ -27,7 +27,7 @@ use anyhow::{bail, Result};
 use claims::Claim;
 pub use sizes::{Scale, Sizes};
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::time::Instant;
 
@@ -268,13 +268,26 @@ fn run_shard(ctx: &mut Ctx, figs: &[&str], s: crate::sweep::shard::Shard) -> Res
 }
 
 /// `paper --dry-run`: validate every run of the figures and print their number and cost.
-fn plan(figs: &[&str], scale: Scale, shard: Option<crate::sweep::shard::Shard>) -> Result<()> {
+/// The dry run: per figure, the runs it needs that are not finished in `out` (and not needed by
+/// an earlier figure of the list) and their cost; with a shard, how all the runs, finished or
+/// not, are dealt.
+fn plan(
+    figs: &[&str],
+    scale: Scale,
+    out: &Path,
+    shard: Option<crate::sweep::shard::Shard>,
+) -> Result<()> {
     let z = Sizes::of(scale);
     let (mut all_costs, mut all_owners) = (vec![], vec![]);
     let mut load = vec![0.0; shard.map_or(1, |s| s.count)];
     let mut seen: Vec<String> = vec![];
     let (mut total_pts, mut total_cost) = (0, 0.0);
-    println!("{} scale", scale.name());
+    let mut done = 0;
+    println!(
+        "{} scale, runs not finished in {}",
+        scale.name(),
+        out.display()
+    );
     println!("| figure | new runs | DEM discs × steps | sweeps |\n| --- | --- | --- | --- |");
     for f in figs {
         let (mut n, mut cost) = (0, 0.0);
@@ -287,10 +300,17 @@ fn plan(figs: &[&str], scale: Scale, shard: Option<crate::sweep::shard::Shard>) 
             let Some(sw) = z.sweep(name) else {
                 bail!("internal: no built-in sweep {name}");
             };
-            let pts = sw.points()?;
-            let costs: Vec<f64> = pts.iter().map(|p| p.cost).collect();
+            // Shards deal every point of a sweep, finished or not (as `run_shard` does), so
+            // that concurrent shards agree; the counts are of the unfinished ones.
+            let all_pts = sw.points()?;
+            let costs: Vec<f64> = all_pts.iter().map(|p| p.cost).collect();
             all_owners.extend(crate::sweep::shard::deal_onto(&costs, &mut load));
             all_costs.extend(costs);
+            let dir = out.join("runs").join(name);
+            let (pts, finished): (Vec<_>, Vec<_>) = all_pts
+                .into_iter()
+                .partition(|p| crate::sweep::exec::finished(&dir, p).is_none());
+            done += finished.len();
             n += pts.len();
             cost += pts.iter().map(|p| p.cost).sum::<f64>();
         }
@@ -298,7 +318,9 @@ fn plan(figs: &[&str], scale: Scale, shard: Option<crate::sweep::shard::Shard>) 
         total_pts += n;
         total_cost += cost;
     }
-    println!("in all: {total_pts} runs, {total_cost:.2e} discs × steps");
+    println!(
+        "in all: {total_pts} runs, {total_cost:.2e} discs × steps ({done} finished runs reused)"
+    );
     if let Some(s) = shard {
         print!(
             "{}",
@@ -330,6 +352,33 @@ pub struct PaperCommand<'a> {
     pub interrupt: Interrupt,
 }
 
+/// The figures of `paper FIG`: `all`, one figure, or several separated by commas (in the
+/// paper's order, each once).
+fn parse_figures(fig: &str) -> Result<Vec<&'static str>> {
+    if fig == "all" {
+        return Ok(FIGURES.to_vec());
+    }
+    let mut want = vec![];
+    for name in fig.split(',').map(str::trim) {
+        let Some(f) = FIGURES.iter().find(|f| **f == name) else {
+            return Err(crate::config::InputError::Set {
+                arg: format!("paper {fig}"),
+                message: format!(
+                    "no such figure {name:?}; allowed: {}, all, or several separated by commas",
+                    FIGURES.join(", ")
+                ),
+            }
+            .into());
+        };
+        want.push(*f);
+    }
+    Ok(FIGURES
+        .iter()
+        .copied()
+        .filter(|f| want.contains(f))
+        .collect())
+}
+
 /// `sandslug paper`: redraw the figure(s), running or resuming their sweeps with the console
 /// `start_console` makes.
 pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
@@ -348,17 +397,7 @@ pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
         }
         .into());
     };
-    let figs: Vec<&str> = if fig == "all" {
-        FIGURES.to_vec()
-    } else if let Some(f) = FIGURES.iter().find(|f| **f == fig) {
-        vec![*f]
-    } else {
-        return Err(crate::config::InputError::Set {
-            arg: format!("paper {fig}"),
-            message: format!("no such figure; allowed: {}, all", FIGURES.join(", ")),
-        }
-        .into());
-    };
+    let figs = parse_figures(fig)?;
     if jobs == Some(0) || threads == Some(0) {
         return Err(crate::config::InputError::Set {
             arg: "--jobs/--threads 0".into(),
@@ -366,13 +405,13 @@ pub fn command(cmd: &PaperCommand, start_console: StartConsole) -> Result<()> {
         }
         .into());
     }
-    if dry_run {
-        return plan(&figs, scale, cmd.shard);
-    }
     let out = cmd
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/paper-{}", scale.name())));
+    if dry_run {
+        return plan(&figs, scale, &out, cmd.shard);
+    }
     // Many small runs: by default one point per core.
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = threads.unwrap_or(cores);

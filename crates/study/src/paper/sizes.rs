@@ -51,9 +51,16 @@ pub struct Sizes {
     pub a_window: [f64; 2],
     /// Problem A: output interval in t̄.
     pub a_interval: f64,
-    /// Problem A: profile times t̄.
-    pub a_profiles: Vec<f64>,
-    /// Fig. 7: the three profile times shown.
+    /// Figs. 7, 8a–c (the shock width): end t̄ of their problem-A runs. The width is steady
+    /// long before the pressure (the width series at W = 500 D settles by t̄ = 200), so at
+    /// paper scale these runs stop at t̄ = 400 instead of the pressure runs' 4000.
+    pub w_end: f64,
+    /// Figs. 7, 8a–c: steady window in t̄ (the width is averaged over its profiles).
+    pub w_window: [f64; 2],
+    /// Figs. 7, 8a–c: output interval in t̄.
+    pub w_interval: f64,
+    /// Fig. 7: the three profile times shown (taken from the default profile times,
+    /// docs/physics.md §5.3, which every problem-A run of `paper` records).
     pub fig7_times: [f64; 3],
     /// Fig. 5b: end t̄, window, interval.
     pub a5_end: f64,
@@ -118,8 +125,10 @@ impl Sizes {
             a_end: 400.0,
             a_window: [200.0, 400.0],
             a_interval: 5.0,
-            a_profiles: vec![100.0, 200.0, 250.0, 300.0, 350.0, 400.0],
-            fig7_times: [100.0, 250.0, 400.0],
+            w_end: 400.0,
+            w_window: [200.0, 400.0],
+            w_interval: 5.0,
+            fig7_times: [120.0, 260.0, 400.0],
             a5_end: 600.0,
             a5_window: [300.0, 600.0],
             a5_interval: 0.5,
@@ -162,8 +171,6 @@ impl Sizes {
                 a_end: 4000.0,
                 a_window: [2000.0, 4000.0],
                 a_interval: 10.0,
-                a_profiles: vec![1000.0, 2000.0, 2500.0, 3000.0, 3500.0, 4000.0],
-                fig7_times: [1000.0, 2000.0, 3000.0],
                 a5_end: 4000.0,
                 a5_window: [2000.0, 4000.0],
                 a5_interval: 2.0,
@@ -185,8 +192,9 @@ impl Sizes {
                 a_width: 20.0,
                 a_end: 120.0,
                 a_window: [60.0, 120.0],
-                a_profiles: vec![40.0, 60.0, 80.0, 100.0, 120.0],
-                fig7_times: [40.0, 80.0, 120.0],
+                w_end: 120.0,
+                w_window: [60.0, 120.0],
+                fig7_times: [36.0, 80.0, 120.0],
                 a5_end: 120.0,
                 a5_window: [60.0, 120.0],
                 a_e: vec![0.5, 0.8, 0.99],
@@ -251,6 +259,20 @@ impl Sizes {
         }
     }
 
+    /// The sweep of Figs. 7 and 8a–c along problem A's axis `axis` (`e`, `rho`, `v`): the
+    /// pressure runs `A_<axis>` where they are also the shock runs (the same end, window and
+    /// interval), else their own `A_<axis>_w`.
+    pub fn shock_sweep(&self, axis: &str) -> String {
+        if self.w_end == self.a_end
+            && self.w_window == self.a_window
+            && self.w_interval == self.a_interval
+        {
+            format!("A_{axis}")
+        } else {
+            format!("A_{axis}_w")
+        }
+    }
+
     /// One-line caption of a PNG for problem `p` ("A", "B", "C").
     pub fn short(&self, p: &str) -> String {
         match p {
@@ -259,6 +281,13 @@ impl Sizes {
                 self.scale.name(),
                 self.a_width,
                 self.a_end,
+                self.walls()
+            ),
+            "Aw" => format!(
+                "{} scale: problem A, W = {} D, t̄ ≤ {}, {}",
+                self.scale.name(),
+                self.a_width,
+                self.w_end,
                 self.walls()
             ),
             "A5" => format!(

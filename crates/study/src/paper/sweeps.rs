@@ -24,15 +24,6 @@ impl Sizes {
             ("run.end_t_bar", f(end)),
             ("run.steady_window_t_bar", toml::Value::Array(fs(&window))),
             ("run.output_interval_t_bar", f(interval)),
-            (
-                "run.profile_times_t_bar",
-                toml::Value::Array(fs(&self
-                    .a_profiles
-                    .iter()
-                    .copied()
-                    .filter(|&t| t <= end)
-                    .collect::<Vec<_>>())),
-            ),
         ];
         pairs.extend(self.foam(self.foam_el_a));
         table(&pairs)
@@ -72,7 +63,33 @@ impl Sizes {
         let models2 = ss(&["dem", "foam-fe"]);
         // Problem A's runs for Figs. 7–9 (Fig. 5b has its own end, window and interval).
         let a_main = || self.a_base(self.a_end, self.a_window, self.a_interval);
+        // Figs. 7, 8a–c where their runs differ from the pressure runs (Sizes::shock_sweep).
+        let a_shock = || self.a_base(self.w_end, self.w_window, self.w_interval);
         let sw = match name {
+            "A_e_w" => data::sweep(
+                name,
+                a_shock(),
+                Mode::Grid,
+                vec![
+                    ("column.normalised_velocity", fs(&self.a_v_pair)),
+                    ("particles.restitution", fs(&self.a_e)),
+                ],
+            ),
+            "A_rho_w" => data::sweep(
+                name,
+                a_shock(),
+                Mode::Grid,
+                vec![
+                    ("column.normalised_velocity", fs(&self.a_v_pair)),
+                    ("column.relative_density", fs(&self.a_rho)),
+                ],
+            ),
+            "A_v_w" => data::sweep(
+                name,
+                a_shock(),
+                Mode::Grid,
+                vec![("column.normalised_velocity", fs(&self.a_v))],
+            ),
             "A_5b" => data::sweep(
                 name,
                 self.a_base(self.a5_end, self.a5_window, self.a5_interval),

@@ -6,7 +6,7 @@ use super::common::{
     one, spread, Worst, INF,
 };
 use crate::paper::claims::{g, pct, rel, slope, Claim};
-use crate::paper::data::{columns, window_mean, xy, Rec, Select};
+use crate::paper::data::{columns, name_at, window_mean, xy, Rec, Select};
 use crate::paper::{Ctx, FigOut};
 use anyhow::Result;
 use viz::LegendPosition;
@@ -62,7 +62,8 @@ pub fn fig_5b(ctx: &mut Ctx) -> Result<FigOut> {
             "≈ 1.2",
             "within ±10% of 1.2",
             near(p_ss, 1.2, 0.10),
-        ),
+        )
+        .because("the paper reads ≈ 1.2 off Fig. 5b to one decimal (±0.05, 4%), and DEM follows Eq. 15 within 5% by its own account: the two margins together"),
         Claim::new(
             "P1",
             format!(
@@ -73,7 +74,8 @@ pub fn fig_5b(ctx: &mut Ctx) -> Result<FigOut> {
             "p̄ decreases through an initial transient",
             "early mean > p̄_ss",
             (fin(early) && fin(p_ss)).then_some(early > p_ss),
-        ),
+        )
+        .because("the paper gives a direction only (p̄ decreases), so the sign is the check"),
         Claim::new(
             "P1",
             "steady: mean p̄ over the two halves of the window",
@@ -81,7 +83,8 @@ pub fn fig_5b(ctx: &mut Ctx) -> Result<FigOut> {
             "steady for t̄ ≥ 2000",
             "halves within ±5%",
             near(h2, h1, 0.05),
-        ),
+        )
+        .because("the paper's \"steady\" has no number; 5% is the margin within which it calls DEM, foam FE and Eq. 15 equal, so a drift of that size would be a trend it would have seen"),
         Claim::new(
             "P13",
             format!(
@@ -92,7 +95,8 @@ pub fn fig_5b(ctx: &mut Ctx) -> Result<FigOut> {
             "an initial peak followed by a transient",
             "peak ≥ 1.2 × p̄_ss",
             (fin(fe_peak) && fin(fe_ss)).then_some(fe_peak >= 1.2 * fe_ss),
-        ),
+        )
+        .because("the paper's \"peak\" has no height; a peak must stand clear of the steady value by more than the 5% within which the paper calls pressures equal, and 20% asks for four times that"),
         Claim::new(
             "P13",
             "foam FE steady pressure against Eq. 15 (foam analytic run)",
@@ -100,7 +104,8 @@ pub fn fig_5b(ctx: &mut Ctx) -> Result<FigOut> {
             "the steady pressure of Eq. 15",
             "within ±5%",
             near(fe_ss, an_ss, 0.05),
-        ),
+        )
+        .because("the paper's words: the foam FE's steady pressure agrees with Eq. 15 and both lie within 5% of the discrete values"),
         Claim::new(
             "P2",
             "foam FE steady pressure against DEM",
@@ -108,7 +113,8 @@ pub fn fig_5b(ctx: &mut Ctx) -> Result<FigOut> {
             "excellent agreement",
             "within ±5%",
             near(fe_ss, p_ss, 0.05),
-        ),
+        )
+        .because("the paper's words: foam analytic and FE within 5% of the discrete values"),
     ];
     Ok(FigOut::new(
         "p̄ against t̄ on a fixed target (DEM, foam FE, Eq. 15)",
@@ -150,8 +156,10 @@ pub fn fig_9a(ctx: &mut Ctx) -> Result<FigOut> {
         for &(_, y) in &dem {
             range = (range.0.min(y), range.1.max(y));
         }
-        dev_fe = dev_fe.merge(max_dev(&fe, &dem));
-        dev_an = dev_an.merge(max_dev(&an, &dem));
+        let dr = r.model("dem");
+        let at = |x: f64| name_at(&dr, "column.relative_density", x);
+        dev_fe = dev_fe.merge(max_dev(&fe, &dem, at));
+        dev_an = dev_an.merge(max_dev(&an, &dem, at));
         slopes.push((v, slope(&dem)));
         means.push(mean(&dem.iter().map(|p| p.1).collect::<Vec<_>>()));
     }
@@ -167,21 +175,25 @@ pub fn fig_9a(ctx: &mut Ctx) -> Result<FigOut> {
         "decreases slightly with ρ̄",
         "slope < 0 at both v̄0",
         all_finite(slopes.iter().map(|p| p.1), |s| s < 0.0),
-    ));
-    claims.push(Claim::new(
-        "P2",
-        "mean p̄_ss ε_D over ρ̄ at the two v̄0 (DEM)",
-        format!(
-            "v̄0 = {}: {}, v̄0 = {}: {}",
-            z.a_v_pair[0],
-            g(means[0]),
-            z.a_v_pair[1],
-            g(means[1])
-        ),
-        "decreases slightly with v̄0",
-        "lower at the higher v̄0",
-        (means[0].is_finite() && means[1].is_finite()).then(|| means[1] < means[0]),
-    ));
+    )
+    .because("the paper gives a direction (\"decreases slightly\") without a size: the sign of the least-squares slope"));
+    claims.push(
+        Claim::new(
+            "P2",
+            "mean p̄_ss ε_D over ρ̄ at the two v̄0 (DEM)",
+            format!(
+                "v̄0 = {}: {}, v̄0 = {}: {}",
+                z.a_v_pair[0],
+                g(means[0]),
+                z.a_v_pair[1],
+                g(means[1])
+            ),
+            "decreases slightly with v̄0",
+            "lower at the higher v̄0",
+            (means[0].is_finite() && means[1].is_finite()).then(|| means[1] < means[0]),
+        )
+        .because("the paper gives a direction without a size: the sign"),
+    );
     claims.push(dev_claim(
         "P2",
         "largest |Eq. 15 (foam analytic)/DEM − 1| over the runs, run by run",
@@ -289,4 +301,5 @@ fn spread_claim(check: String, (mn, mx, s): (f64, f64, f64), paper: &str) -> Cla
         "≤ 5%",
         s.is_finite().then_some(s <= 0.05),
     )
+    .because("the paper's \"negligible\" has no number; 5% is the margin within which it calls the foam models and DEM equal, so an effect below it could not be seen in its figures")
 }

@@ -3,7 +3,7 @@
 
 use super::common::{asymptote, fig, line, markers, one, INF};
 use crate::paper::claims::{g, spearman, Claim};
-use crate::paper::data::{xy, Rec, Select};
+use crate::paper::data::{name_at, xy, Rec, Select};
 use crate::paper::{Ctx, FigOut};
 use anyhow::{bail, Result};
 use case::profile::Strip;
@@ -12,6 +12,19 @@ use viz::LegendPosition;
 
 /// Profiles of a run: (t̄, strips) nearest to each requested time.
 fn profiles_at(r: &Rec, times: &[f64]) -> Result<Vec<(f64, Vec<Strip>)>> {
+    let all = all_profiles(r)?;
+    Ok(times
+        .iter()
+        .filter_map(|&tt| {
+            all.iter()
+                .min_by(|a, b| (a.0 - tt).abs().total_cmp(&(b.0 - tt).abs()))
+                .cloned()
+        })
+        .collect())
+}
+
+/// Every profile of a run, (t̄, strips), in time order.
+fn all_profiles(r: &Rec) -> Result<Vec<(f64, Vec<Strip>)>> {
     let csv = r.profiles()?;
     let (Some(t), Some(x), Some(v), Some(c)) = (
         csv.numbers("t_bar"),
@@ -33,21 +46,14 @@ fn profiles_at(r: &Rec, times: &[f64]) -> Result<Vec<(f64, Vec<Strip>)>> {
             _ => all.push((t[k], vec![strip])),
         }
     }
-    Ok(times
-        .iter()
-        .filter_map(|&tt| {
-            all.iter()
-                .min_by(|a, b| (a.0 - tt).abs().total_cmp(&(b.0 - tt).abs()))
-                .cloned()
-        })
-        .collect())
+    Ok(all)
 }
 
 pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
-    let d = ctx.runs("A_e")?;
     let z = ctx.z.clone();
-    let caption = z.a_caption(z.a_end, z.a_window);
-    let short = z.short("A");
+    let d = ctx.runs(&z.shock_sweep("e"))?;
+    let caption = z.a_caption(z.w_end, z.w_window);
+    let short = z.short("Aw");
     let r = Rec::all(&d).with("column.normalised_velocity", 0.304);
     let e_lo = z
         .a_e
@@ -84,21 +90,20 @@ pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
         // The width of each half of the steady window, each from its profiles averaged in the
         // front's frame (docs/physics.md §5.3): single profiles hold 3–6 discs per strip at
         // W = 50 D, too few to read a width off one.
-        let [a, b] = z.a_window;
+        let [a, b] = z.w_window;
         let mid = 0.5 * (a + b);
-        let halves = [(a, mid), (mid, b)].map(|(lo, hi)| {
-            let times: Vec<f64> = z
-                .a_profiles
-                .iter()
-                .copied()
-                .filter(|&t| t >= lo && t <= hi)
-                .collect();
-            profiles_at(&rec, &times).map(|ps| {
-                averaged_shock_width(ps.iter().map(|(_, s)| s.as_slice())).unwrap_or(f64::NAN)
+        let all = all_profiles(&rec)?;
+        let ws: Vec<f64> = [(a, mid), (mid, b)]
+            .iter()
+            .map(|&(lo, hi)| {
+                averaged_shock_width(
+                    all.iter()
+                        .filter(|(t, _)| *t >= lo && (*t < hi || hi == b))
+                        .map(|(_, s)| s.as_slice()),
+                )
+                .unwrap_or(f64::NAN)
             })
-        });
-        let [first, second] = halves;
-        let ws = vec![first?, second?];
+            .collect();
         widths.push((e, rec.num("shock_width_over_D"), ws));
         let xm = (front * 1.5).max(10.0);
         f.x_range = Some((0.0, xm));
@@ -130,7 +135,8 @@ pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
             "w is greater for e = 0.99 than for e = 0.5",
             "w(0.99) > w(0.5)",
             (w_hi.is_finite() && w_lo.is_finite()).then_some(w_hi > w_lo),
-        ),
+        )
+        .because("the paper compares two widths, a direction without a size"),
         Claim::new(
             "P4",
             format!("shock width at e = {e_lo}"),
@@ -138,7 +144,8 @@ pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
             "on the order of a particle diameter for e ≤ 0.5",
             "w ≤ 2 D",
             w_lo.is_finite().then_some(w_lo <= 2.0),
-        ),
+        )
+        .because("the paper's \"on the order of a particle diameter\", doubled: the profiles' strips are 0.5 D wide and the −0.85/−0.15 crossings are read between strips"),
         Claim::new(
             "P4",
             "the shock keeps a steady width: larger/smaller of the widths of the window's two halves (each from its profiles averaged in the front's frame)",
@@ -158,27 +165,21 @@ pub fn fig_7(ctx: &mut Ctx) -> Result<FigOut> {
 }
 
 pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
-    let (sweep, key, xl, title, trend) = match id {
-        "8a" => ("A_e", "particles.restitution", "e", "w/D against e", 1.0),
-        "8b" => (
-            "A_rho",
-            "column.relative_density",
-            "ρ̄",
-            "w/D against ρ̄",
-            -1.0,
-        ),
+    let (axis, key, xl, title, trend) = match id {
+        "8a" => ("e", "particles.restitution", "e", "w/D against e", 1.0),
+        "8b" => ("rho", "column.relative_density", "ρ̄", "w/D against ρ̄", -1.0),
         _ => (
-            "A_v",
+            "v",
             "column.normalised_velocity",
             "v̄0",
             "w/D against v̄0",
             -1.0,
         ),
     };
-    let d = ctx.runs(sweep)?;
     let z = ctx.z.clone();
-    let caption = z.a_caption(z.a_end, z.a_window);
-    let short = z.short("A");
+    let d = ctx.runs(&z.shock_sweep(axis))?;
+    let caption = z.a_caption(z.w_end, z.w_window);
+    let short = z.short("Aw");
     let mut r = Rec::all(&d).model("dem");
     if id != "8c" {
         r = r.with("column.normalised_velocity", 0.304);
@@ -190,11 +191,14 @@ pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
     let files = vec![ctx.png(id, &format!("fig{id}.png"), &f)?];
     let rho = spearman(&pts);
     // A run without a width leaves the largest unknown (not the largest of the others).
-    let wmax = if !pts.is_empty() && pts.iter().all(|p| p.1.is_finite()) {
-        pts.iter().map(|p| p.1).fold(0.0, f64::max)
+    // xy leaves out a run without a finite width; such a run leaves the maxima unknown.
+    let complete = pts.len() == r.len();
+    let (wmax, wmax_at) = if complete {
+        largest(&pts, |_| true)
     } else {
-        f64::NAN
+        (f64::NAN, f64::NAN)
     };
+    let wmax_run = name_at(&r, key, wmax_at);
     let direction = if trend > 0.0 {
         "decreases as e decreases"
     } else {
@@ -220,7 +224,8 @@ pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
                 "ρ_s ≤ −0.8"
             },
             rho.is_finite().then_some(rho * trend >= 0.8),
-        ),
+        )
+        .because("a monotone trend read through noise: |ρ_s| ≥ 0.8 lets neighbouring runs swap (two of four pairs at 5 runs, three of five at 6) but not a reversed half; the widths' standard errors, about 0.1 D, are comparable with the steps between neighbours"),
         Claim::new(
             "P4",
             "largest shock width",
@@ -229,14 +234,14 @@ pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             "≤ 12 D",
             wmax.is_finite().then_some(wmax <= 12.0),
         )
+        .by(wmax_run)
         .because("the paper's \"at most ≈ 10 D\", with 20% for its \"≈\" (the estimator's standard error is about 0.1 D)"),
     ];
     if id == "8a" {
-        let lo: Vec<f64> = pts.iter().filter(|p| p.0 <= 0.5).map(|p| p.1).collect();
-        let m = if !lo.is_empty() && lo.iter().all(|w| w.is_finite()) {
-            lo.iter().copied().fold(0.0, f64::max)
+        let (m, m_at) = if complete {
+            largest(&pts, |e| e <= 0.5)
         } else {
-            f64::NAN
+            (f64::NAN, f64::NAN)
         };
         claims.push(
             Claim::new(
@@ -247,7 +252,8 @@ pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
                 "≤ 2 D",
                 m.is_finite().then_some(m <= 2.0),
             )
-            .because("the paper's \"≈ 1 D\", doubled: the profiles' strips are 0.5 D wide and the −0.85/−0.15 crossings are read between strips"),
+            .because("the paper's \"≈ 1 D\", doubled: the profiles' strips are 0.5 D wide and the −0.85/−0.15 crossings are read between strips")
+            .by(name_at(&r, key, m_at)),
         );
     }
     Ok(FigOut::new(
@@ -256,4 +262,20 @@ pub fn fig_8(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
         files,
         claims,
     ))
+}
+
+/// The largest w over the points whose x passes `keep`, and its x: (NaN, NaN) when there is
+/// none or one of them is not finite (a run without a width leaves the largest unknown, not
+/// the largest of the others).
+fn largest(pts: &[(f64, f64)], keep: impl Fn(f64) -> bool) -> (f64, f64) {
+    let mut best = (f64::NAN, f64::NAN);
+    for &(x, w) in pts.iter().filter(|p| keep(p.0)) {
+        if !w.is_finite() {
+            return (f64::NAN, f64::NAN);
+        }
+        if best.0.is_nan() || w > best.0 {
+            best = (w, x);
+        }
+    }
+    best
 }

@@ -7,7 +7,7 @@ use super::common::{
     Worst,
 };
 use crate::paper::claims::{g, pct, rel, slope, spearman, Claim};
-use crate::paper::data::{xy, Rec, Select};
+use crate::paper::data::{name_at, xy, Rec, Select};
 use crate::paper::{Ctx, FigOut};
 use anyhow::Result;
 
@@ -30,7 +30,8 @@ pub fn fig_14b(ctx: &mut Ctx) -> Result<FigOut> {
     let files = vec![ctx.png("14b", "fig14b.png", &f)?];
     let rho = spearman(&dem);
     let last = dem.last().copied().unwrap_or((f64::NAN, f64::NAN));
-    let dev = max_dev(&fe, &dem);
+    let dr = r.model("dem");
+    let dev = max_dev(&fe, &dem, |x| name_at(&dr, "column.relative_density", x));
     let claims = vec![
         Claim::new(
             "P7",
@@ -47,7 +48,8 @@ pub fn fig_14b(ctx: &mut Ctx) -> Result<FigOut> {
             "Ī_t^ss rises with ρ̄",
             "ρ_s ≥ 0.8",
             rho.is_finite().then_some(rho >= 0.8),
-        ),
+        )
+        .because("a monotone trend read through noise: ρ_s ≥ 0.8 over 5 runs lets two of the four neighbouring pairs swap but not a reversed half"),
         Claim::new(
             "P7",
             format!("Ī_t^ss at ρ̄ = {}", last.0),
@@ -55,7 +57,8 @@ pub fn fig_14b(ctx: &mut Ctx) -> Result<FigOut> {
             "≈ 1.35 at ρ̄ = 0.5",
             "within ±5% of 1.35 (at ρ̄ = 0.5)",
             (last.1.is_finite() && last.0 == 0.5).then(|| rel(last.1, 1.35).abs() <= 0.05),
-        ),
+        )
+        .because("the paper's ≈ 1.35, read off Fig. 14b, with its 5% margin of agreement between models and DEM"),
         dev_claim(
             "P13",
             "largest |Ī_t^ss foam FE/DEM − 1| over ρ̄",
@@ -106,7 +109,10 @@ pub fn fig_17(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             i,
             2,
         ));
-        fe_dev = fe_dev.merge(max_dev(&fe, &dem));
+        let dr = rm.model("dem");
+        fe_dev = fe_dev.merge(max_dev(&fe, &dem, |x| {
+            name_at(&dr, "column.normalised_velocity", x)
+        }));
         spreads.push((m, spread(&dem.iter().map(|p| p.1).collect::<Vec<_>>()).2));
         let rise =
             dem.last().map_or(f64::NAN, |p| p.1) / dem.first().map_or(f64::NAN, |p| p.1) - 1.0;
@@ -164,7 +170,8 @@ pub fn fig_17(ctx: &mut Ctx, id: &str) -> Result<FigOut> {
             "increases slightly with v̄0, especially for M̄ ≥ 8",
             "slope > 0 for every M̄ ≥ 8",
             (!big.is_empty()).then(|| big.iter().all(|s| s.1 > 0.0)),
-        ));
+        )
+        .because("the paper gives a direction (\"increases slightly\") without a size: the sign of the least-squares slope"));
     }
     claims.push(dev_claim(
         "P13",

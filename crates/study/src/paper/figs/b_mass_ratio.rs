@@ -73,6 +73,7 @@ pub fn fig_13(ctx: &mut Ctx) -> Result<FigOut> {
         fe_dev.add(
             fe.map(|fe| fe.num("It_ss_over_I0")),
             dem.num("It_ss_over_I0"),
+            dem.name(),
         );
         let p0 = window_mean(&p, 0.0, 0.05).unwrap_or(f64::NAN);
         let early = window_mean(&p, 0.0, 0.15).unwrap_or(f64::NAN);
@@ -96,7 +97,8 @@ pub fn fig_13(ctx: &mut Ctx) -> Result<FigOut> {
         "approximately 0.5 v0",
         "within ±10% of 0.5",
         near(vt1, 0.5, 0.1),
-    ));
+    )
+    .because("the paper's \"approximately\": Eq. 20 at M̄ = 1 gives v_t/v0 = (1 + e_eff)/2, 0.5 for a plastic collision; 10% admits e_eff up to 0.1, the low end of the paper's 0–0.35"));
     let by_mbar = |(m, x): &(f64, f64)| format!("{}: {}", mbar_label(*m), g(*x));
     claims.push(Claim::new(
         "P5",
@@ -108,7 +110,8 @@ pub fn fig_13(ctx: &mut Ctx) -> Result<FigOut> {
             .iter()
             .map(|(_, p)| near(*p, 1.5, 0.2))
             .collect::<Vec<_>>()),
-    ));
+    )
+    .because("the paper reads ≈ 1.5 off the start of Fig. 13's histories, where p̄ is an impact transient (Fig. 5b's inset swings by tens of per cent): 20%, four times the 5% the paper uses for steady values"));
     let fixed = ratios.last().map_or(f64::NAN, |r| r.1);
     claims.push(Claim::new(
         "P5",
@@ -117,7 +120,8 @@ pub fn fig_13(ctx: &mut Ctx) -> Result<FigOut> {
         "remains approximately constant",
         "ratio within ±15% of 1",
         fixed.is_finite().then(|| (fixed - 1.0).abs() <= 0.15),
-    ));
+    )
+    .because("no number in the paper: two short windows of a noisy history are compared, so three times the 5% the paper uses for steady pressures"));
     let free: Vec<Option<bool>> = ratios[..ratios.len() - 1]
         .iter()
         .map(|(_, q)| (q.is_finite() && fixed.is_finite()).then_some(*q < fixed))
@@ -130,7 +134,8 @@ pub fn fig_13(ctx: &mut Ctx) -> Result<FigOut> {
         "decreases with t̂ (soft catch)",
         "below the fixed target's for every free M̄, and < 0.85 for M̄ = 1",
         all(&[all(&free), light.is_finite().then_some(light < 0.85)]),
-    ));
+    )
+    .because("a direction (p̄ falls with t̂) measured against the fixed target; for M̄ = 1 the fall must leave the fixed target's ±15% band"));
     claims.push(dev_claim(
         "P13",
         "largest |Ī_t^ss foam FE/DEM − 1| over the mass ratios",
@@ -204,6 +209,7 @@ pub fn fig_14a(ctx: &mut Ctx) -> Result<FigOut> {
             fe_dev.add(
                 model.map(|x| x.num("It_ss_over_I0")),
                 dm.num("It_ss_over_I0"),
+                dm.name(),
             );
         }
     }
@@ -216,15 +222,19 @@ pub fn fig_14a(ctx: &mut Ctx) -> Result<FigOut> {
         "Ī_t^ss increases with increasing M̄",
         "≥ −0.01 (no drop beyond noise) for every ρ̄",
         all_finite(steps.iter().map(|p| p.1), |s| s >= -0.01),
-    ));
-    claims.push(Claim::new(
-        "P6",
-        "rise with ρ̄: mean Ī_t^ss over M̄ ≥ 4 (DEM)",
-        list(&big_means, by_rho),
-        "Ī_t^ss increases with increasing ρ̄",
-        "increasing in ρ̄",
-        Some(big_means.windows(2).all(|w| w[1].1 > w[0].1)),
-    ));
+    )
+    .because("1% of I_0 is the band that defines the steady state (docs/physics.md §5.4): a smaller change of Ī_t^ss between neighbours is not resolved"));
+    claims.push(
+        Claim::new(
+            "P6",
+            "rise with ρ̄: mean Ī_t^ss over M̄ ≥ 4 (DEM)",
+            list(&big_means, by_rho),
+            "Ī_t^ss increases with increasing ρ̄",
+            "increasing in ρ̄",
+            Some(big_means.windows(2).all(|w| w[1].1 > w[0].1)),
+        )
+        .because("the paper gives a direction without a size: the sign"),
+    );
     claims.push(Claim::new(
         "P6",
         "least-squares fit of Eq. 20 to the DEM Ī_t^ss(M̄) per ρ̄ (also in runs/B_M/fits.csv)",
@@ -237,7 +247,8 @@ pub fn fig_14a(ctx: &mut Ctx) -> Result<FigOut> {
             fits.iter().all(|(_, f)| (-0.03..=0.38).contains(&f.e_eff))
                 && fits.windows(2).all(|w| w[1].1.e_eff > w[0].1.e_eff)
         }),
-    ));
+    )
+    .because("the paper's 0–0.35, widened by 0.03 on each side: Ī_t^ss → 1 + e_eff as M̄ → ∞ (Eq. 20), so 0.03 is 3% of I_0, three times the 1% band of the steady state"));
     claims.push(dev_claim(
         "P13",
         "largest |Ī_t^ss foam FE/DEM − 1| over ρ̄ and M̄",
@@ -323,7 +334,8 @@ pub fn fig_15(ctx: &mut Ctx) -> Result<FigOut> {
             "I_t + I_R ≈ I_0: no bounce-back",
             "|Ī_b^ss| ≤ 0.03 for each",
             (!small.is_empty()).then(|| small.iter().all(|x| x.num("Ib_ss_over_I0").abs() <= 0.03)),
-        ),
+        )
+        .because("no number in the paper (\"≈\"): 3% of I_0, three times the 1% band within which I_t^ss itself is defined (docs/physics.md §5.4)"),
         Claim::new(
             "P8",
             format!("large M̄ (≥ {big_m}, and ∞): Ī_R^ss and Ī_t^ss (DEM)"),
@@ -335,7 +347,8 @@ pub fn fig_15(ctx: &mut Ctx) -> Result<FigOut> {
                     .iter()
                     .all(|x| x.num("IR_ss_over_I0") <= 0.03 && x.num("It_ss_over_I0") > 1.0)
             }),
-        ),
+        )
+        .because("the same 3% of I_0 for \"I_R ≈ 0\"; I_t > I_0 is the paper's own inequality"),
     ];
     Ok(FigOut::new(
         "Ī_t^ss and Ī_R^ss against M̄",
@@ -387,7 +400,7 @@ pub fn fig_16(ctx: &mut Ctx) -> Result<FigOut> {
                 _ => eq23_missing += 1,
             }
             let o = fe.iter().find(|x| x.num("target.mass_ratio") == m);
-            dev_fe.add(o.map(|o| o.num("t_hat_ss")), t_dem);
+            dev_fe.add(o.map(|o| o.num("t_hat_ss")), t_dem, dm.name());
         }
     }
     let files = vec![ctx.png("16", "fig16.png", &f)?];
@@ -437,7 +450,8 @@ pub fn fig_16(ctx: &mut Ctx) -> Result<FigOut> {
             "the effect of ρ̄ arises through ε_D",
             "all",
             (total > 0).then_some(ordered == total),
-        ),
+        )
+        .because("the paper gives a direction (through ε_D, t̂_ss falls as ρ̄ rises) without a size: the order at each M̄"),
     ];
     Ok(FigOut::new(
         "t̂_ss against M̄ for three ρ̄ (DEM, foam FE, Eq. 23)",

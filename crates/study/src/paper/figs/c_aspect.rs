@@ -73,7 +73,8 @@ pub fn fig_19a(ctx: &mut Ctx) -> Result<FigOut> {
             "within ±5% of 1 (at H/W = 4)",
             (tall.1.is_finite() && (tall.0 - 4.0).abs() < 0.05)
                 .then(|| (tall.1 - 1.0).abs() <= 0.05),
-        ),
+        )
+        .because("the paper's \"≈ 1 (no bounce)\" with its 5% margin of agreement"),
         Claim::new(
             "P12",
             "constrained column (side walls)",
@@ -81,7 +82,8 @@ pub fn fig_19a(ctx: &mut Ctx) -> Result<FigOut> {
             "≈ 1.2 for the fully constrained case",
             "within ±10% of 1.2",
             near(cons, 1.2, 0.1),
-        ),
+        )
+        .because("the paper's ≈ 1.2, a one-decimal reading (±0.05, 4%), with its 5% margin of agreement"),
         Claim::new(
             "P12",
             format!(
@@ -92,7 +94,8 @@ pub fn fig_19a(ctx: &mut Ctx) -> Result<FigOut> {
             "the transmitted momentum increases with decreasing H/W",
             "ρ_s ≤ −0.8",
             rho.is_finite().then(|| rho <= -0.8),
-        ),
+        )
+        .because("a monotone trend read through noise: |ρ_s| ≥ 0.8 over 5 columns lets two of the four neighbouring pairs swap but not a reversed half"),
     ];
     Ok(FigOut::new(
         "Ī_t against t̂ for unconstrained columns of three aspect ratios and the constrained limit",
@@ -162,7 +165,8 @@ pub fn fig_19b(ctx: &mut Ctx) -> Result<FigOut> {
             "the H/W of the transition to the constrained behaviour decreases with decreasing μ",
             "lower for the lower μ",
             (m_hi.is_finite() && m_lo.is_finite()).then_some(m_lo < m_hi),
-        ),
+        )
+        .because("the paper gives a direction (the transition moves to smaller H/W) without a size: the order of the two means"),
         Claim::new(
             "P12",
             "asymptotes: Ī_t^ss at the largest H/W and of the constrained column, for the two μ",
@@ -177,7 +181,8 @@ pub fn fig_19b(ctx: &mut Ctx) -> Result<FigOut> {
             "each pair within ±5%",
             (t_hi.is_finite() && c_hi.is_finite() && c_lo.is_finite())
                 .then(|| rel(t_lo, t_hi).abs() <= 0.05 && rel(c_lo, c_hi).abs() <= 0.05),
-        ),
+        )
+        .because("the paper's \"unaffected\" has no number; 5% is its margin of agreement between models and DEM"),
         Claim::new(
             "P12",
             format!(
@@ -188,7 +193,8 @@ pub fn fig_19b(ctx: &mut Ctx) -> Result<FigOut> {
             "constrained and unconstrained differ by ≤ 30%",
             "≤ 30%",
             diff.is_finite().then_some(diff <= 0.30),
-        ),
+        )
+        .because("the paper's own bound"),
     ];
     Ok(FigOut::new(
         "Ī_t^ss against H/W for two friction coefficients",

@@ -143,19 +143,26 @@ pub fn spread(v: &[f64]) -> (f64, f64, f64) {
 /// The largest |model/DEM − 1| over pairs of values, not evaluated as soon as one pair lacks
 /// its model value or holds a non-finite one, or while there is no pair at all: a missing run
 /// can never shrink the deviation it would have set.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Worst {
     dev: f64,
     pairs: usize,
     missing: usize,
+    /// The DEM run of the largest deviation (`<sweep>/<point folder>`), when named.
+    at: String,
 }
 
 impl Worst {
     /// One pair: the model's value (None when the model has no point there) and DEM's.
-    pub fn add(&mut self, model: Option<f64>, dem: f64) {
+    /// `at` names the DEM run (`<sweep>/<point folder>`).
+    pub fn add(&mut self, model: Option<f64>, dem: f64, at: String) {
         match model {
             Some(m) if m.is_finite() && dem.is_finite() => {
-                self.dev = self.dev.max(rel(m, dem).abs());
+                let d = rel(m, dem).abs();
+                if self.pairs == 0 || d > self.dev {
+                    self.dev = d;
+                    self.at = at;
+                }
                 self.pairs += 1;
             }
             _ => self.missing += 1,
@@ -164,10 +171,25 @@ impl Worst {
 
     /// Both sets of pairs.
     pub fn merge(self, o: Worst) -> Worst {
+        let (dev, at) = if o.pairs > 0 && (self.pairs == 0 || o.dev > self.dev) {
+            (o.dev, o.at)
+        } else {
+            (self.dev, self.at)
+        };
         Worst {
-            dev: self.dev.max(o.dev),
+            dev,
             pairs: self.pairs + o.pairs,
             missing: self.missing + o.missing,
+            at,
+        }
+    }
+
+    /// The DEM run of the largest deviation (empty when unnamed or not evaluated).
+    pub fn at(&self) -> &str {
+        if self.value().is_some() {
+            &self.at
+        } else {
+            ""
         }
     }
 
@@ -191,12 +213,12 @@ impl Worst {
 }
 
 /// [`Worst`] of a model's points against the DEM points at the same x: a DEM point without a
-/// model point at its x counts as missing.
-pub fn max_dev(model: &[(f64, f64)], dem: &[(f64, f64)]) -> Worst {
+/// model point at its x counts as missing. `at(x)` names the DEM run at x.
+pub fn max_dev(model: &[(f64, f64)], dem: &[(f64, f64)], at: impl Fn(f64) -> String) -> Worst {
     let mut w = Worst::default();
     for (x, y) in dem {
         let q = model.iter().find(|q| (q.0 - x).abs() < 1e-9).map(|q| q.1);
-        w.add(q, *y);
+        w.add(q, *y, at(*x));
     }
     w
 }
@@ -238,4 +260,5 @@ pub fn dev_claim(
         dev.value().map(|d| d <= f64::from(percent) / 100.0),
     )
     .because(reason)
+    .by(dev.at())
 }

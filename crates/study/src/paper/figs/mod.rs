@@ -24,9 +24,10 @@ use anyhow::{bail, Result};
 pub fn sweeps_of(id: &str, z: &Sizes) -> Vec<String> {
     let v: Vec<&str> = match id {
         "5b" => vec!["A_5b"],
-        "7" | "8a" => vec!["A_e"],
-        "8b" | "9a" => vec!["A_rho"],
-        "8c" => vec!["A_v"],
+        "7" | "8a" => return vec![z.shock_sweep("e")],
+        "8b" => return vec![z.shock_sweep("rho")],
+        "9a" => vec!["A_rho"],
+        "8c" => return vec![z.shock_sweep("v")],
         "9b" => vec!["A_e", "A_mu", "A_rho"],
         "13" | "14a" | "15" | "16" => vec!["B_M"],
         "14b" => vec!["B_fixed"],
