@@ -14,8 +14,9 @@ use dem::codec::{crc32, Reader, Writer};
 
 /// First bytes of every checkpoint.
 pub const MAGIC: &[u8; 14] = b"SANDSLUG-CKPT\0";
-/// Format version; a checkpoint of another version is refused (4: half neighbour lists).
-pub const VERSION: u32 = 5;
+/// Format version; a checkpoint of another version is refused (6: a sandwich's state holds
+/// its work and support loss).
+pub const VERSION: u32 = 6;
 
 fn bad(msg: impl Into<String>) -> CaseError {
     CaseError::Checkpoint(msg.into())

@@ -4,7 +4,9 @@
 //! * `foam-fe`: the 1D finite element model of Appendix A ([`foam::run_fe`]): a semi-infinite
 //!   column for `column.height = "semi-infinite"`, else a column of height H; fixed or free
 //!   target as in the case; `foam.elements` elements, viscosity from `foam.shock_width_D`
-//!   (Eq. A6), modulus Eq. (16) × `foam.modulus_scale`.
+//!   (Eq. A6), modulus Eq. (16) × `foam.modulus_scale`; a sandwich target is struck as the
+//!   structure of `foam::sandwich` ([`foam::run_fe_sandwich`]), its rows carrying the
+//!   structure's columns and its summary the sandwich keys.
 //! * `foam-analytic`: for a fixed target the steady pressure of Eq. (15) from t = 0 (I_t = p t);
 //!   for a finite column it acts until the shock reaches the top, t = ε_L H/v0 with
 //!   ε_L = ε_D + p/E (Eq. 14), when I_t = I_0, and is zero after. For a free target the
@@ -36,21 +38,24 @@ pub fn material(c: &Case) -> FoamMaterial {
     }
 }
 
-/// The foam model's target; the foam models take no sandwich target yet (validation refuses
-/// the combination, and this says so to any other caller).
-pub fn target(c: &Case) -> Result<Target, CaseError> {
+/// The foam model's rigid target; a sandwich counts as a free target of its whole areal mass
+/// (what the FE set-up is validated and sized by; [`run_foam`] strikes the sandwich itself).
+pub fn target(c: &Case) -> Target {
     match c.target {
-        TargetSpec::Fixed => Ok(Target::Fixed),
-        TargetSpec::Free { areal_mass } => Ok(Target::Free { areal_mass }),
-        TargetSpec::Sandwich(_) => Err(no_sandwich()),
+        TargetSpec::Fixed => Target::Fixed,
+        TargetSpec::Free { areal_mass } => Target::Free { areal_mass },
+        TargetSpec::Sandwich(s) => Target::Free {
+            areal_mass: s.areal_mass(),
+        },
     }
 }
 
-/// The foam models take no sandwich target yet.
+/// No closed form covers a sandwich target (validation refuses the case; this says so to any
+/// other caller).
 fn no_sandwich() -> CaseError {
     CaseError::Conflict {
-        keys: "target.kind = \"sandwich\" with a foam model",
-        hint: "the foam models take no sandwich target yet: use model.kind = \"dem\"",
+        keys: "target.kind = \"sandwich\" with model.kind = \"foam-analytic\"",
+        hint: "no closed form covers a sandwich target: use model.kind = \"foam-fe\" or \"dem\"",
     }
 }
 
@@ -86,7 +91,7 @@ pub fn fe_check(c: &Case, elements: Option<usize>) -> Result<FeSetup, CaseError>
         &material(c),
         c.v0,
         column(c),
-        target(c)?,
+        target(c),
         &fe_config(c, elements),
         c.end_time,
         c.output_interval,
@@ -108,12 +113,20 @@ pub struct FoamRun {
     pub rows: Vec<Row>,
     /// What `summarise` needs besides the rows.
     pub info: RunInfo,
+    /// A sandwich target's structure at the end (foam FE only).
+    pub structure: Option<foam::sandwich::Sandwich>,
 }
 
 impl FoamRun {
-    /// The summary, computed as for DEM runs (no profiles: `shock_width_over_D` is null).
+    /// The summary, computed as for DEM runs (no profiles: `shock_width_over_D` is null); a
+    /// sandwich's keys against the column's I_0 and kinetic energy ½M_s v0².
     pub fn summary(&self, c: &Case) -> Summary {
-        summarise(c, &self.rows, &[], &self.info)
+        let mut s = summarise(c, &self.rows, &[], &self.info);
+        if let (Some(st), Some(i0)) = (&self.structure, self.info.i0) {
+            let ke0 = 0.5 * i0 * c.v0;
+            s.sandwich = Some(crate::sandwich::summary(st, i0, ke0, c.v0));
+        }
+        s
     }
 }
 
@@ -127,6 +140,7 @@ fn i0(c: &Case) -> Option<f64> {
 pub fn run_foam(c: &Case, model: ModelKind, elements: Option<usize>) -> Result<FoamRun, CaseError> {
     let start = Instant::now();
     let mat = material(c);
+    let mut structure = None;
     let (rows, n, steps, dt) = match model {
         ModelKind::Dem => {
             return Err(CaseError::Conflict {
@@ -136,16 +150,42 @@ pub fn run_foam(c: &Case, model: ModelKind, elements: Option<usize>) -> Result<F
         }
         ModelKind::FoamFe => {
             let cfg = fe_config(c, elements);
-            let h = foam::run_fe(
-                &mat,
-                c.v0,
-                column(c),
-                target(c)?,
-                &cfg,
-                c.end_time,
-                c.output_interval,
-            )?;
+            let (h, structure_rows) = if let TargetSpec::Sandwich(spec) = &c.target {
+                let mut srows = vec![];
+                let (h, s) = foam::run_fe_sandwich(
+                    &mat,
+                    c.v0,
+                    column(c),
+                    spec,
+                    &cfg,
+                    c.end_time,
+                    c.output_interval,
+                    |_, s| srows.push(crate::sandwich::row(s)),
+                )
+                .map_err(|e| match e {
+                    foam::FoamError::CoreCollapsed { .. } => CaseError::Sandwich(e),
+                    e => CaseError::Foam(e),
+                })?;
+                structure = Some(s);
+                (h, Some(srows))
+            } else {
+                let h = foam::run_fe(
+                    &mat,
+                    c.v0,
+                    column(c),
+                    target(c),
+                    &cfg,
+                    c.end_time,
+                    c.output_interval,
+                )?;
+                (h, None)
+            };
             let mut rows = rows_from_history(c, &h);
+            if let Some(srows) = structure_rows {
+                for (r, s) in rows.iter_mut().zip(srows) {
+                    r.structure = Some(s);
+                }
+            }
             // The FE model runs to the first output time at or after the end.
             rows.retain(|r| r.t <= c.end_time * (1.0 + 1e-9));
             (rows, cfg.elements, h.steps, h.dt)
@@ -178,6 +218,7 @@ pub fn run_foam(c: &Case, model: ModelKind, elements: Option<usize>) -> Result<F
             i0: i0(c),
             interval_t_bar: c.output_interval / c.t_bar_unit(),
         },
+        structure,
     })
 }
 
@@ -310,7 +351,7 @@ fn free_analytic(c: &Case, mat: &FoamMaterial) -> Result<(Vec<Row>, u64, f64), C
     let Height::Finite(h) = c.height else {
         unreachable!("a validated free target has a finite column")
     };
-    let tgt = target(c)?;
+    let tgt = target(c);
     let ode = foam::run_ode(mat, c.v0, h, tgt, c.output_interval)?;
     let hist = &ode.history;
     let mut rows = rows_from_history(c, hist);

@@ -271,6 +271,11 @@ impl Run {
         self.done
     }
 
+    /// A sandwich target's structure (None for a rigid target).
+    pub fn structure(&self) -> Option<&foam::sandwich::Sandwich> {
+        self.structure.as_ref()
+    }
+
     /// Initial areal momentum I_0 = N m_p v0/(W b) [N·s/m²] (finite columns).
     pub fn i0(&self) -> Option<f64> {
         self.i0

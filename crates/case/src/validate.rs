@@ -349,10 +349,11 @@ fn sandwich(f: &CaseFile, target: TargetSpec) -> Result<TargetSpec, CaseError> {
             hint: "add a [core] section (thickness, density, crush_stress, densification_strain, modulus, elements)",
         });
     };
-    if f.model.kind != ModelKind::Dem {
+    if f.model.kind == ModelKind::FoamAnalytic {
         return Err(CaseError::Conflict {
-            keys: "target.kind = \"sandwich\" with a foam model.kind",
-            hint: "the foam models take no sandwich target yet: use model.kind = \"dem\"",
+            keys: "target.kind = \"sandwich\" with model.kind = \"foam-analytic\"",
+            hint:
+                "no closed form covers a sandwich target: use model.kind = \"foam-fe\" or \"dem\"",
         });
     }
     let need = |v: Option<f64>, key: &'static str| {

@@ -173,6 +173,72 @@ fn the_sand_and_the_structure_exchange_momentum_exactly() {
 }
 
 #[test]
+fn the_structure_holds_the_work_the_sand_did_on_it_and_the_sand_lost_more() {
+    let core = CoreFile {
+        crush_stress: 2.0e7,
+        modulus: 1.0e10,
+        elements: 50,
+        ..CoreFile::default()
+    };
+    for back in [BackFile::Free, BackFile::Supported] {
+        let (r, _) = run(&sandwich(core.clone(), back));
+        let st = r.structure().expect("a sandwich run");
+        let area = r.case.width * r.case.thickness;
+        let work = st.work_in();
+        let held = st.dissipated() + st.kinetic_energy() + st.elastic_energy() + st.support_loss();
+        eprintln!(
+            "{back:?}: work on the structure {work:.1} J/m², held {held:.1} (core {:.1}, kinetic {:.1}, elastic {:.1}, support {:.1})",
+            st.dissipated(),
+            st.kinetic_energy(),
+            st.elastic_energy(),
+            st.support_loss()
+        );
+        // The structure's own balance, as in the foam crate's tests of the structure: central
+        // differences' O(Δt²) error, 0.5% allowing for the ringing of the core's highest modes.
+        assert!(
+            (held / work - 1.0).abs() <= 0.005,
+            "{back:?}: {held} against {work}"
+        );
+        // The sand's kinetic energy at t = 0 (every disc at v0) pays for that work and for its
+        // own losses in collisions (damping and friction, ≥ 0); what remains is its kinetic and
+        // contact energy now.
+        let ke0 = 0.5 * r.i0().unwrap() * r.case.v0;
+        let sand_lost = ke0 - r.world.mechanical_energy() / area;
+        assert!(
+            sand_lost >= work,
+            "{back:?}: the sand lost {sand_lost} J/m², less than the {work} it did"
+        );
+        assert!(work > 0.0 && st.dissipated() > 0.0);
+    }
+}
+
+#[test]
+fn the_foam_fe_strikes_the_same_sandwich() {
+    let core = CoreFile {
+        crush_stress: 2.0e7,
+        modulus: 1.0e10,
+        elements: 50,
+        ..CoreFile::default()
+    };
+    let mut f = sandwich(core, BackFile::Supported);
+    f.model.kind = case::spec::ModelKind::FoamFe;
+    f.foam.elements = 300;
+    let c = f.validate().unwrap();
+    let run = case::foam_model::run_foam(&c, c.file.model.kind, None).unwrap();
+    let s = run.summary(&c);
+    let sw = s.sandwich.expect("the sandwich keys");
+    // Every row carries the structure; the front face's impulse is the row's I_t (the foam's
+    // contact impulse, taken by the structure in the same step).
+    for r in &run.rows {
+        let st = r.structure.expect("a sandwich row");
+        assert!((st.i_front - r.it).abs() <= 1e-9 * r.it.abs().max(1.0));
+    }
+    assert!((sw.i_front_over_i0 - s.It_ss_over_I0.unwrap()).abs() <= 1e-9);
+    assert!(sw.i_back_over_i0 > 0.0 && sw.core_energy_over_ke0 > 0.0);
+    assert!(sw.core_compression_max_over_h > 0.0);
+}
+
+#[test]
 fn a_sandwich_run_resumes_bit_identically() {
     let core = CoreFile {
         crush_stress: 2.0e7,
@@ -220,8 +286,8 @@ fn sandwich_keys_are_checked_and_name_the_key() {
         ),
         (|f| f.target.mass_ratio = Some(1.0), "target.mass_ratio"),
         (
-            |f| f.model.kind = case::spec::ModelKind::FoamFe,
-            "foam model",
+            |f| f.model.kind = case::spec::ModelKind::FoamAnalytic,
+            "no closed form covers a sandwich target",
         ),
     ];
     for (bad, says) in cases {

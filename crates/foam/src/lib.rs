@@ -57,7 +57,7 @@ pub mod params;
 pub mod sandwich;
 
 pub use error::FoamError;
-pub use fe::{fe_setup, run_fe, FeConfig, FeSetup};
+pub use fe::{fe_setup, run_fe, sandwich::run_fe_sandwich, FeConfig, FeSetup};
 pub use history::FoamHistory;
 pub use ode::{run_ode, OdeHistory, PlasticCollision, PlasticState};
 pub use params::{Column, FoamMaterial, Target, DEFAULT_RHO_MAX};

@@ -23,6 +23,7 @@ fn name_of(err: &FoamError) -> &'static str {
         FoamError::DensityNotBelowMaximum { .. } => "material.rel_density",
         FoamError::WorkLimit { .. } => "work",
         FoamError::OutputLimit { .. } => "output",
+        FoamError::CoreCollapsed { .. } => "core",
     }
 }
 

@@ -84,16 +84,19 @@ fn momentum_is_conserved_to_round_off_and_energy_balances() {
         );
         // Energy: central differences conserve a discrete energy close to this one; the
         // difference is O(Δt²) in the smooth response, 0.5% allowing for the ringing of the
-        // mesh's highest modes that the plastic front excites. The support's contact is
-        // plastic, so with it the structure can only hold less than the work done on it.
-        let energy = w.kinetic_energy() + w.elastic_energy() + w.dissipated();
-        match back {
-            Back::Free => assert!(
-                (energy / work - 1.0).abs() <= 0.005,
-                "{energy} against {work}"
-            ),
-            Back::Supported => assert!(energy <= 1.005 * work, "{energy} against {work}"),
-        }
+        // mesh's highest modes that the plastic front excites. The support's plastic stops
+        // take what `support_loss` counts.
+        let energy = w.kinetic_energy() + w.elastic_energy() + w.dissipated() + w.support_loss();
+        assert!(
+            (energy / work - 1.0).abs() <= 0.005,
+            "{back:?}: {energy} against {work}"
+        );
+        // The structure's own count of the work, at each substep, is the same sum.
+        assert!(
+            (w.work_in() / work - 1.0).abs() <= 0.005,
+            "{back:?}: {} against {work}",
+            w.work_in()
+        );
         if back == Back::Supported {
             assert!(w.support_impulse() > 0.0);
         }

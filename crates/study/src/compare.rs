@@ -40,11 +40,59 @@ fn shock(c: &Case, model: ModelKind, s: &case::Summary) -> (Option<f64>, &'stati
     }
 }
 
+/// The sandwich keys of `compare.csv`, in order.
+const SANDWICH_COLUMNS: &str = "I_front_over_I0,I_back_over_I0,front_velocity_final_over_v0,back_velocity_final_over_v0,core_compression_max_over_h,core_densified,core_energy_over_KE0";
+
+/// A sandwich summary's cells of `compare.csv` (after a comma), or nothing.
+fn sandwich_cells(s: &case::Summary) -> String {
+    s.sandwich.as_ref().map_or(String::new(), |w| {
+        format!(
+            ",{},{},{},{},{},{},{}",
+            w.i_front_over_i0,
+            w.i_back_over_i0,
+            w.front_velocity_final_over_v0,
+            w.back_velocity_final_over_v0,
+            w.core_compression_max_over_h,
+            w.core_densified,
+            w.core_energy_over_ke0
+        )
+    })
+}
+
+/// The printed table of a sandwich's keys.
+fn sandwich_table(runs: &[(ModelKind, RunOutput)]) -> String {
+    let mut txt = String::from(
+        "model            I_front/I0  I_back/I0  v_front/v0  v_back/v0  max crush/h_c  core E/KE0\n",
+    );
+    for (m, r) in runs {
+        if let Some(w) = &r.summary.sandwich {
+            let _ = writeln!(
+                txt,
+                "{:<14} {:>12.4} {:>10.4} {:>11.4} {:>10.4} {:>14.4} {:>11.4}",
+                m.name(),
+                w.i_front_over_i0,
+                w.i_back_over_i0,
+                w.front_velocity_final_over_v0,
+                w.back_velocity_final_over_v0,
+                w.core_compression_max_over_h,
+                w.core_energy_over_ke0
+            );
+        }
+    }
+    txt
+}
+
 /// `compare.csv` and the printed table.
 fn table(c: &Case, runs: &[(ModelKind, RunOutput)]) -> (String, String) {
+    let sandwich = matches!(c.target, case::spec::TargetSpec::Sandwich(_));
     let mut csv = String::from(
-        "model,p_bar_ss,p_bar_ss_eq15,It_ss_over_I0,t_hat_ss,IR_ss_over_I0,shock_width_over_D,shock_width_source,wall_seconds\n",
+        "model,p_bar_ss,p_bar_ss_eq15,It_ss_over_I0,t_hat_ss,IR_ss_over_I0,shock_width_over_D,shock_width_source,wall_seconds",
     );
+    if sandwich {
+        csv.push(',');
+        csv.push_str(SANDWICH_COLUMNS);
+    }
+    csv.push('\n');
     // Written out: the combining macrons and hats would upset the column widths.
     let mut txt =
         String::from("model              p̄_ss    Ī_t^ss     t̂_ss   Ī_R^ss        w/D  wall [s]\n");
@@ -53,7 +101,7 @@ fn table(c: &Case, runs: &[(ModelKind, RunOutput)]) -> (String, String) {
         let (w, src) = shock(c, *m, s);
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{}{}",
             m.name(),
             cell(s.p_bar_ss),
             cell(s.p_bar_ss_eq15),
@@ -62,7 +110,8 @@ fn table(c: &Case, runs: &[(ModelKind, RunOutput)]) -> (String, String) {
             cell(s.IR_ss_over_I0),
             cell(w),
             src,
-            s.wall_seconds
+            s.wall_seconds,
+            sandwich_cells(s)
         );
         let w_txt = match (*m, w) {
             (ModelKind::FoamFe, Some(w)) => format!("{w:.1} set"),
@@ -79,6 +128,9 @@ fn table(c: &Case, runs: &[(ModelKind, RunOutput)]) -> (String, String) {
             w_txt,
             s.wall_seconds
         );
+    }
+    if sandwich {
+        txt.push_str(&sandwich_table(runs));
     }
     (csv, txt)
 }
@@ -101,9 +153,15 @@ pub fn compare(
                 .unwrap_or("case".into())
         ))
     });
-    // Every variant is checked before anything is written.
+    // Every variant is checked before anything is written. No closed form covers a sandwich
+    // target, so a sandwich is compared between DEM and the foam FE only.
+    let sandwich = matches!(loaded.case.target, case::spec::TargetSpec::Sandwich(_));
+    let models: Vec<ModelKind> = ModelKind::ALL
+        .into_iter()
+        .filter(|m| !(sandwich && *m == ModelKind::FoamAnalytic))
+        .collect();
     let mut variants = vec![];
-    for m in ModelKind::ALL {
+    for m in models {
         let l = with_model(&loaded, m)?;
         preflight(&l)?;
         variants.push((m, l));
@@ -140,9 +198,14 @@ pub fn compare(
         println!("Eq. 15: p̄_ss = {p:.4}");
     }
     print!("{txt}");
+    let names: Vec<&str> = runs.iter().map(|(m, _)| m.name()).collect();
     println!(
-        "wrote {0}/compare.csv, {0}/compare.png and {0}/{{dem,foam-fe,foam-analytic}}/",
-        out.display()
+        "wrote {0}/compare.csv, {0}/compare.png and {0}/{{{1}}}/",
+        out.display(),
+        names.join(",")
     );
+    if sandwich {
+        println!("(no closed form covers a sandwich target: foam-analytic is not run)");
+    }
     Ok(())
 }

@@ -79,6 +79,7 @@
 //! 4L/c_L, and 5% of the plastic transit time ε_D L/v0). This covers both endings: the foam
 //! has separated (no contact impulse at all) or moves on with the target (plastic limit).
 
+pub mod sandwich;
 mod solver;
 
 use crate::error::{positive, FoamError};
@@ -324,6 +325,41 @@ pub fn run_fe(
 ) -> Result<FoamHistory, FoamError> {
     let setup = fe_setup(material, v0, column, target, cfg, end_time, output_interval)?;
     let target_mass = target.validated_mass()?;
+    let mut solver = new_solver(&setup, cfg, v0, column, target_mass);
+    let mut hist = new_history(&setup, v0);
+    let times = (column, output_interval);
+    drive(&setup, cfg, times, &mut solver, &mut hist, &mut Rigid)?;
+    Ok(hist)
+}
+
+/// What the time loop advances besides the foam: the target.
+trait Drive {
+    /// One Δt of the foam and its target.
+    fn step(&mut self, solver: &mut Solver);
+    /// A row was recorded at time `t` [s]; an error stops the run.
+    fn row(&mut self, _solver: &Solver, _t: f64) -> Result<(), FoamError> {
+        Ok(())
+    }
+}
+
+/// A fixed or free rigid target: the solver's own.
+struct Rigid;
+
+impl Drive for Rigid {
+    fn step(&mut self, solver: &mut Solver) {
+        solver.step();
+    }
+}
+
+/// The solver of a run set up by [`fe_setup`], the target of areal mass `target_mass`
+/// (`None`: fixed) touching node 0.
+fn new_solver(
+    setup: &FeSetup,
+    cfg: &FeConfig,
+    v0: f64,
+    column: Column,
+    target_mass: Option<f64>,
+) -> Solver {
     let law = ElementLaw {
         modulus: setup.modulus,
         plateau: setup.plateau,
@@ -332,13 +368,12 @@ pub fn run_fe(
         inv_modulus: 1.0 / setup.modulus,
         damping_rate: cfg.bulk_viscosity * setup.density * setup.wave_speed,
     };
-    let semi_infinite = matches!(column, Column::SemiInfinite);
-    let top_impedance = if semi_infinite {
+    let top_impedance = if matches!(column, Column::SemiInfinite) {
         setup.density * setup.wave_speed
     } else {
         0.0
     };
-    let mut solver = Solver::new(
+    Solver::new(
         cfg.elements,
         setup.element_length,
         setup.density,
@@ -347,25 +382,44 @@ pub fn run_fe(
         setup.dt,
         target_mass,
         top_impedance,
-    );
+    )
+}
 
+/// An empty history of a run set up by [`fe_setup`].
+fn new_history(setup: &FeSetup, v0: f64) -> FoamHistory {
     let mut hist = FoamHistory::with_capacity(setup.outputs as usize + 1);
     hist.column_areal_mass = setup.density * setup.column_length;
     hist.initial_momentum = hist.column_areal_mass * v0;
     hist.column_length = setup.column_length;
     hist.impact_velocity = v0;
     hist.dt = setup.dt;
-    record(&mut hist, &solver, 0.0);
+    hist
+}
 
-    let check_steady = cfg.stop_at_steady && !semi_infinite;
+/// The time loop: `target` advances the solver and itself by one Δt at a time; a row is
+/// recorded (and `target.row` called with its time) at t = 0 and after every output interval
+/// (`times` = (column, output interval [s])), until the end or, for a finite column with
+/// `cfg.stop_at_steady`, the steady state.
+fn drive(
+    setup: &FeSetup,
+    cfg: &FeConfig,
+    (column, output_interval): (Column, f64),
+    solver: &mut Solver,
+    hist: &mut FoamHistory,
+    target: &mut impl Drive,
+) -> Result<(), FoamError> {
+    record(hist, solver, 0.0);
+    target.row(solver, 0.0)?;
+    let check_steady = cfg.stop_at_steady && !matches!(column, Column::SemiInfinite);
     let tol = cfg.steady_tolerance * hist.initial_momentum;
     let (mut anchor_value, mut anchor_time) = (0.0_f64, 0.0_f64);
     for k in 1..=setup.outputs {
         for _ in 0..setup.steps_per_output {
-            solver.step();
+            target.step(solver);
         }
         let t = k as f64 * output_interval;
-        record(&mut hist, &solver, t);
+        record(hist, solver, t);
+        target.row(solver, t)?;
         if check_steady {
             let value = solver.target_impulse.value();
             if (value - anchor_value).abs() > tol {
@@ -378,7 +432,7 @@ pub fn run_fe(
         }
     }
     hist.steps = solver.steps;
-    Ok(hist)
+    Ok(())
 }
 
 fn record(hist: &mut FoamHistory, solver: &Solver, t: f64) {

@@ -115,10 +115,12 @@ pub(crate) struct Solver {
     /// Lumped areal mass of an interior node ρ_m h [kg/m²] and of an end node ρ_m h/2.
     m_in: f64,
     m_end: f64,
-    /// Target position and velocity (x2) and inverse areal mass (0 for a fixed target).
+    /// Target position and velocity (x2) and inverse areal mass (0 for a fixed target). A
+    /// deformable target (`super::sandwich`) sets them before each step: its front face's
+    /// position, predicted velocity and inverse mass.
     pub x_t: f64,
     pub v_t: f64,
-    inv_mt: f64,
+    pub inv_mt: f64,
     /// Impedance ρ_m c_L [Pa·s/m] of the transmitting top boundary (0: free top) and the
     /// far-field velocity it transmits (x2: −v0).
     top_impedance: f64,
@@ -128,6 +130,8 @@ pub(crate) struct Solver {
     pub inflow_impulse: Sum,
     /// Whether the last step closed the contact (nonzero contact impulse).
     pub in_contact: bool,
+    /// The contact impulse of the last step, J ≥ 0 [N·s/m²].
+    pub last_impulse: f64,
     pub steps: u64,
 }
 
@@ -163,6 +167,7 @@ impl Solver {
             target_impulse: Sum::default(),
             inflow_impulse: Sum::default(),
             in_contact: false,
+            last_impulse: 0.0,
             steps: 0,
         }
     }
@@ -201,8 +206,10 @@ impl Solver {
             self.v_t -= j * self.inv_mt;
             self.target_impulse.add(j);
             self.in_contact = true;
+            self.last_impulse = j;
         } else {
             self.in_contact = false;
+            self.last_impulse = 0.0;
         }
         v[0] = v0;
         x[0] += dt * v0;

@@ -6,6 +6,9 @@ use crate::error::FoamError;
 /// Safety factor on the elastic time-step limit h/c.
 const COURANT: f64 = 0.9;
 
+/// Numbers before the per-node arrays in [`Sandwich::encode`].
+const HEAD: usize = 7;
+
 /// A sandwich structure in motion, per unit area.
 #[derive(Clone, Debug)]
 pub struct Sandwich {
@@ -34,6 +37,10 @@ pub struct Sandwich {
     support_impulse: f64,
     /// Largest compression of the core x_0 − x_N shortening [m].
     max_compression: f64,
+    /// Work of the sand's pressure on the front face [J/m²].
+    work_in: f64,
+    /// Kinetic energy the support's plastic stops took [J/m²].
+    support_loss: f64,
     /// Simulated time [s].
     t: f64,
 }
@@ -64,6 +71,8 @@ impl Sandwich {
             front_impulse: 0.0,
             support_impulse: 0.0,
             max_compression: 0.0,
+            work_in: 0.0,
+            support_loss: 0.0,
             t: 0.0,
         })
     }
@@ -122,7 +131,12 @@ impl Sandwich {
                 // Plastic work σ dε^p, per unit area (element length h).
                 self.dissipated += s * (ep_new - ep) * self.h;
                 self.eps_p[e] = ep_new;
-                c.modulus * (eps - ep_new)
+                let out = c.modulus * (eps - ep_new);
+                // At lock-up within the step the stress jumps from ±σ_c to `out`: the nodes
+                // lose the step's trapezoidal work, which exceeds the plastic work and the
+                // stored elastic energy by ½(out − s)Δε^p (zero while the element flows).
+                self.dissipated += 0.5 * (out - s) * (ep_new - ep) * self.h;
+                out
             };
             self.sigma[e] = s;
         }
@@ -138,6 +152,9 @@ impl Sandwich {
             self.v[k] += dt * f / self.m[k];
         }
         self.front_impulse += p * dt;
+        // The pressure's work over the step, with the front face's velocity at the step's
+        // time (the mean of the half steps around it), as central differences count it.
+        self.work_in -= p * dt * 0.5 * (self.v_prev[0] + self.v[0]);
         // The support: a compression-only plane at the back face's starting position.
         if self.spec.back == Back::Supported {
             let plane = -self.spec.core.thickness;
@@ -145,7 +162,11 @@ impl Sandwich {
             if predicted < plane {
                 let dv = (plane - self.x[n]) / dt - self.v[n];
                 self.support_impulse += self.m[n] * dv;
-                self.v[n] += dv;
+                // The support's work, −(its impulse) × (the node's velocity at the step's
+                // time), counted as the sand's is: zero for a back face resting on it.
+                let after = self.v[n] + dv;
+                self.support_loss -= self.m[n] * dv * 0.5 * (self.v_prev[n] + after);
+                self.v[n] = after;
             }
         }
         for k in 0..=n {
@@ -181,6 +202,33 @@ impl Sandwich {
         self.dissipated
     }
 
+    /// Work of the sand's pressure on the front face so far [J/m²]: what the structure took
+    /// from the sand. It equals [`Sandwich::dissipated`] + [`Sandwich::kinetic_energy`] +
+    /// [`Sandwich::elastic_energy`] + [`Sandwich::support_loss`] up to the time integration's
+    /// error.
+    pub fn work_in(&self) -> f64 {
+        self.work_in
+    }
+
+    /// Kinetic energy taken by the support's plastic stops of the back face so far [J/m²]
+    /// (0 for a free back face).
+    pub fn support_loss(&self) -> f64 {
+        self.support_loss
+    }
+
+    /// Areal mass of the front face's node, m_f + ρ_c h/2 [kg/m²]: what a contact on the
+    /// front face moves.
+    pub fn front_mass(&self) -> f64 {
+        self.m[0]
+    }
+
+    /// The core's acceleration of the front face at the last stress evaluation, x2 [m/s²]
+    /// (positive: a compressed core pushes the front face back up): the front face's velocity
+    /// over the next step of length dt is about v + dt times this, before the sand's push.
+    pub fn front_core_acceleration(&self) -> f64 {
+        self.sigma[0] / self.m[0]
+    }
+
     /// Impulse of the sand on the front face so far, along −x2 [N·s/m²].
     pub fn front_impulse(&self) -> f64 {
         self.front_impulse
@@ -196,15 +244,16 @@ impl Sandwich {
         -self.m.iter().zip(&self.v).map(|(m, v)| m * v).sum::<f64>()
     }
 
-    /// Kinetic energy of the structure [J/m²] at the time of the last stress evaluation: of
-    /// the mean of the two half-step velocities around it (central differences' velocity at a
-    /// whole step), so that it matches [`Sandwich::elastic_energy`] and
-    /// [`Sandwich::dissipated`] in time.
+    /// Kinetic energy of the structure [J/m²] at the time of the last stress evaluation, in the
+    /// form central differences conserve: ½m v₋v₊ over the two half-step velocities around
+    /// it. With it, kinetic plus [`Sandwich::elastic_energy`] of an elastic core is conserved
+    /// exactly, and the work of the sand's pressure ([`Sandwich::work_in`]) and of the support
+    /// are the trapezoidal sums that change it, even when the core's highest mesh modes ring
+    /// (where ½m((v₋ + v₊)/2)² is off by up to the whole energy of those modes).
     pub fn kinetic_energy(&self) -> f64 {
         let mut ke = 0.0;
         for k in 0..self.m.len() {
-            let v = 0.5 * (self.v[k] + self.v_prev[k]);
-            ke += 0.5 * self.m[k] * v * v;
+            ke += 0.5 * self.m[k] * self.v[k] * self.v_prev[k];
         }
         ke
     }
@@ -243,6 +292,8 @@ impl Sandwich {
             self.support_impulse,
             self.max_compression,
             self.t,
+            self.work_in,
+            self.support_loss,
         ];
         for a in [&self.x, &self.v, &self.v_prev, &self.eps_p, &self.sigma] {
             out.extend_from_slice(a);
@@ -254,22 +305,26 @@ impl Sandwich {
     pub fn decode(spec: &SandwichSpec, data: &[f64]) -> Result<Sandwich, FoamError> {
         let mut s = Sandwich::new(spec)?;
         let n = spec.core.elements;
-        let want = 5 + 3 * (n + 1) + 2 * n;
+        let want = HEAD + 3 * (n + 1) + 2 * n;
         if data.len() != want {
             return Err(FoamError::InvalidCount {
                 name: "sandwich state length",
                 value: data.len() as u64,
-                allowed: "5 + 3(N + 1) + 2N numbers for a core of N elements",
+                allowed: "7 + 3(N + 1) + 2N numbers for a core of N elements",
             });
         }
-        let (head, mut rest) = data.split_at(5);
+        let (head, mut rest) = data.split_at(HEAD);
         [
             s.dissipated,
             s.front_impulse,
             s.support_impulse,
             s.max_compression,
             s.t,
-        ] = [head[0], head[1], head[2], head[3], head[4]];
+            s.work_in,
+            s.support_loss,
+        ] = [
+            head[0], head[1], head[2], head[3], head[4], head[5], head[6],
+        ];
         for (a, len) in [
             (&mut s.x, n + 1),
             (&mut s.v, n + 1),

@@ -16,6 +16,12 @@
 //!   a compression-only kinematic contact (the impulse that stops node N at the plane, never a
 //!   pull), whose impulse is recorded: the momentum that reached the support. The contact is
 //!   plastic: it can only take energy.
+//! * **Energy.** [`Sandwich::dissipated`] is the plastic work σ_c Δε^p plus, when an element
+//!   locks within a step, the ½(σ − σ_c)Δε^p by which that step's stress jump (from σ_c to
+//!   σ = E_c(ε − ε_D,c)) makes the nodes lose more than the plastic work and the stored
+//!   energy; [`Sandwich::kinetic_energy`] takes the form ½m v₋v₊ that central differences
+//!   conserve. With these, the pressure's work ([`Sandwich::work_in`]) equals dissipated +
+//!   kinetic + elastic + [`Sandwich::support_loss`] up to O(Δt²) terms.
 //! * **Time integration.** Central differences (leapfrog) with a step of at most
 //!   0.9·h/c (c = √(E_c/ρ_c), the element's elastic wave speed; the face masses only lower the
 //!   highest frequency); [`Sandwich::advance`] takes as many equal substeps as that needs.
