@@ -489,3 +489,35 @@ fn a_closed_stdout_ends_quietly() {
         o.status
     );
 }
+
+#[test]
+fn a_built_in_sweep_runs_without_a_file_and_a_missing_file_names_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The built-in text is the example file's: the same points.
+    let example = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/sweeps/sandwich-core-strength.toml");
+    let dry = |what: &Path| {
+        let o = bin()
+            .current_dir(tmp.path())
+            .arg("sweep")
+            .arg(what)
+            .arg("--dry-run")
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        out.lines().skip(1).collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(dry(Path::new("sandwich-core-strength")), dry(&example));
+    let o = bin()
+        .current_dir(tmp.path())
+        .args(["sweep", "no-such-sweep", "--dry-run"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no-such-sweep") && err.contains("sandwich-core-strength"),
+        "{err}"
+    );
+}

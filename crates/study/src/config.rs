@@ -16,6 +16,18 @@ pub enum InputError {
         /// Cause.
         source: std::io::Error,
     },
+    /// The sweep file could not be read (and no built-in sweep has that name).
+    #[error(
+        "cannot read sweep file {path}: {source}; without a file, a built-in sweep: {builtin}"
+    )]
+    ReadSweep {
+        /// Path.
+        path: PathBuf,
+        /// Cause.
+        source: std::io::Error,
+        /// The built-in sweeps' names.
+        builtin: String,
+    },
     /// TOML syntax, unknown keys, wrong types.
     #[error("{path}: {message}")]
     Toml {

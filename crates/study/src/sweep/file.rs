@@ -236,12 +236,37 @@ fn parse_figure(origin: &str, i: usize, v: &toml::Value) -> Result<FigureSpec, I
     })
 }
 
+/// The sweeps `sandslug sweep NAME` runs without a file: the example sweep files, built into
+/// the program (name, text).
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "mass-ratio",
+        include_str!("../../../../examples/sweeps/mass-ratio.toml"),
+    ),
+    (
+        "sandwich-core-strength",
+        include_str!("../../../../examples/sweeps/sandwich-core-strength.toml"),
+    ),
+];
+
 impl Sweep {
-    /// Read a sweep file.
+    /// Read a sweep file, or take the built-in sweep of that name ([`BUILTIN`]) when no such
+    /// file exists.
     pub fn load(path: &Path, sets: &[String]) -> Result<Sweep, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+        if !path.exists() {
+            if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| Path::new(n) == path) {
+                let origin = format!("built-in sweep {name}");
+                return Sweep::parse(text, &origin, Path::new("."), sets);
+            }
+        }
+        let text = std::fs::read_to_string(path).map_err(|source| InputError::ReadSweep {
             path: path.to_path_buf(),
             source,
+            builtin: BUILTIN
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", "),
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Sweep::parse(&text, &path.display().to_string(), &dir, sets)
