@@ -33,6 +33,16 @@ fn run(f: &CaseFile) -> (Run, Summary) {
     (r, s)
 }
 
+/// A core of σ_c = 20 MPa and E_c = 10¹⁰ Pa (50 elements) that the column crushes.
+fn crushing() -> CoreFile {
+    CoreFile {
+        crush_stress: 2.0e7,
+        modulus: 1.0e10,
+        elements: 50,
+        ..CoreFile::default()
+    }
+}
+
 /// A core that neither crushes nor flexes measurably: σ_c far above any pressure the sand
 /// exerts, E_c = 10¹³ Pa (elastic strain ≈ 10⁻⁵).
 fn rigid() -> CoreFile {
@@ -132,12 +142,7 @@ fn a_soft_core_lets_the_front_face_alone_take_the_early_impulse() {
 
 #[test]
 fn the_sand_and_the_structure_exchange_momentum_exactly() {
-    let core = CoreFile {
-        crush_stress: 2.0e7,
-        modulus: 1.0e10,
-        elements: 50,
-        ..CoreFile::default()
-    };
+    let core = crushing();
     for back in [BackFile::Free, BackFile::Supported] {
         let (r, s) = run(&sandwich(core.clone(), back));
         // The structure takes each step's impulse Δt·p at once; the sand gives it in two half
@@ -174,12 +179,7 @@ fn the_sand_and_the_structure_exchange_momentum_exactly() {
 
 #[test]
 fn the_structure_holds_the_work_the_sand_did_on_it_and_the_sand_lost_more() {
-    let core = CoreFile {
-        crush_stress: 2.0e7,
-        modulus: 1.0e10,
-        elements: 50,
-        ..CoreFile::default()
-    };
+    let core = crushing();
     for back in [BackFile::Free, BackFile::Supported] {
         let (r, _) = run(&sandwich(core.clone(), back));
         let st = r.structure().expect("a sandwich run");
@@ -214,12 +214,7 @@ fn the_structure_holds_the_work_the_sand_did_on_it_and_the_sand_lost_more() {
 
 #[test]
 fn the_foam_fe_strikes_the_same_sandwich() {
-    let core = CoreFile {
-        crush_stress: 2.0e7,
-        modulus: 1.0e10,
-        elements: 50,
-        ..CoreFile::default()
-    };
+    let core = crushing();
     let mut f = sandwich(core, BackFile::Supported);
     f.model.kind = case::spec::ModelKind::FoamFe;
     f.foam.elements = 300;
@@ -240,12 +235,7 @@ fn the_foam_fe_strikes_the_same_sandwich() {
 
 #[test]
 fn a_sandwich_run_resumes_bit_identically() {
-    let core = CoreFile {
-        crush_stress: 2.0e7,
-        modulus: 1.0e10,
-        elements: 50,
-        ..CoreFile::default()
-    };
+    let core = crushing();
     let c = sandwich(core, BackFile::Supported).validate().unwrap();
     let pos = case::setup::generate_positions(&c).unwrap();
     let mut full = Run::new(c.clone(), &pos).unwrap();

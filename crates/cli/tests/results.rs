@@ -91,44 +91,45 @@ fn the_committed_paper_scale_verdicts_rejudge_to_themselves() {
     rejudge("paper-scale", "7,8a,8b,8c", "paper", 4);
 }
 
-#[test]
-fn the_committed_sandwich_study_rejudges_to_itself() {
+/// Re-run the sweep `file` on a copy of the committed folder `src`: all `points` finished,
+/// nothing runs, and sweep.csv comes out the same.
+fn rejudge_sweep(src: &Path, file: impl Fn(&Path) -> PathBuf, points: usize) {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("scs");
-    let src = results().join("sandwich-core-strength");
-    copy(&src, &dir);
-    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/sweeps/sandwich-core-strength.toml");
+    let dir = tmp.path().join("sweep");
+    copy(src, &dir);
     let o = bin()
         .arg("sweep")
-        .arg(file)
+        .arg(file(&dir))
         .arg("--out")
         .arg(&dir)
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
-    assert!(err.contains("20 finished before, 0 to run"), "{err}");
+    assert!(
+        err.contains(&format!("{points} finished before, 0 to run")),
+        "{err}"
+    );
     let read = |d: &Path| std::fs::read_to_string(d.join("sweep.csv")).unwrap();
-    assert_eq!(read(&dir), read(&src));
+    assert_eq!(read(&dir), read(src));
+}
+
+#[test]
+fn the_committed_sandwich_study_rejudges_to_itself() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/sweeps/sandwich-core-strength.toml");
+    rejudge_sweep(
+        &results().join("sandwich-core-strength"),
+        |_| file.clone(),
+        20,
+    );
 }
 
 #[test]
 fn the_committed_width_series_rejudges_to_itself() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("ws");
-    let src = results().join("paper-scale/width-series");
-    copy(&src, &dir);
-    let o = bin()
-        .arg("sweep")
-        .arg(dir.join("width-series.toml"))
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
-    assert!(err.contains("8 finished before, 0 to run"), "{err}");
-    let read = |d: &Path| std::fs::read_to_string(d.join("sweep.csv")).unwrap();
-    assert_eq!(read(&dir), read(&src));
+    rejudge_sweep(
+        &results().join("paper-scale/width-series"),
+        |d| d.join("width-series.toml"),
+        8,
+    );
 }

@@ -44,13 +44,20 @@ fn seen(s: &Sandwich) -> Seen {
     }
 }
 
-fn strike(spec: &SandwichSpec) -> (FoamHistory, Sandwich, Vec<Seen>) {
+/// The reference foam (ρ̄ = 0.2) as a column of M_s, its height H, and the FE settings and
+/// times of every run here: 200 elements, to 6H/v0, rows every 0.02H/v0.
+fn column() -> (FoamMaterial, f64, FeConfig, f64, f64) {
     let mat = FoamMaterial::reference(0.2);
     let h = mat.height_for_areal_mass(M_S).unwrap();
     let cfg = FeConfig {
         elements: 200,
         ..FeConfig::default()
     };
+    (mat, h, cfg, 6.0 * h / V0, 0.02 * h / V0)
+}
+
+fn strike(spec: &SandwichSpec) -> (FoamHistory, Sandwich, Vec<Seen>) {
+    let (mat, h, cfg, end, out) = column();
     let mut rows = vec![];
     let (hist, s) = run_fe_sandwich(
         &mat,
@@ -58,8 +65,8 @@ fn strike(spec: &SandwichSpec) -> (FoamHistory, Sandwich, Vec<Seen>) {
         Column::Finite { height: h },
         spec,
         &cfg,
-        6.0 * h / V0,
-        0.02 * h / V0,
+        end,
+        out,
         |_, s| rows.push(seen(s)),
     )
     .unwrap();
@@ -116,8 +123,7 @@ fn a_rigid_core_gives_the_free_rigid_target_of_the_whole_mass() {
     // neither crushes nor strains noticeably, so the structure is one rigid body.
     let s = spec(1.0e12, 1.0e13, Back::Free);
     let (hist, structure, _) = strike(&s);
-    let mat = FoamMaterial::reference(0.2);
-    let h = mat.height_for_areal_mass(M_S).unwrap();
+    let (mat, h, cfg, end, out) = column();
     let rigid = run_fe(
         &mat,
         V0,
@@ -125,12 +131,9 @@ fn a_rigid_core_gives_the_free_rigid_target_of_the_whole_mass() {
         Target::Free {
             areal_mass: s.areal_mass(),
         },
-        &FeConfig {
-            elements: 200,
-            ..FeConfig::default()
-        },
-        6.0 * h / V0,
-        0.02 * h / V0,
+        &cfg,
+        end,
+        out,
     )
     .unwrap();
     let (a, b) = (hist.final_target_impulse(), rigid.final_target_impulse());
@@ -145,19 +148,15 @@ fn a_rigid_core_gives_the_free_rigid_target_of_the_whole_mass() {
 fn a_core_too_soft_for_the_pressure_collapses_with_an_error() {
     // E_c(1 − ε_D,c) = 2e7 Pa, far below the sand's ≈ 1.6e8 Pa: the densified core's linear
     // law lets an element's length reach zero, and the run stops saying so.
-    let mat = FoamMaterial::reference(0.2);
-    let h = mat.height_for_areal_mass(M_S).unwrap();
+    let (mat, h, cfg, end, out) = column();
     let e = run_fe_sandwich(
         &mat,
         V0,
         Column::Finite { height: h },
         &spec(1.0e6, 1.0e8, Back::Supported),
-        &FeConfig {
-            elements: 200,
-            ..FeConfig::default()
-        },
-        6.0 * h / V0,
-        0.02 * h / V0,
+        &cfg,
+        end,
+        out,
         |_, _| {},
     )
     .unwrap_err();

@@ -65,68 +65,43 @@ impl Sizes {
         let a_main = || self.a_base(self.a_end, self.a_window, self.a_interval);
         // Figs. 7, 8a–c where their runs differ from the pressure runs (Sizes::shock_sweep).
         let a_shock = || self.a_base(self.w_end, self.w_window, self.w_interval);
+        // The axes of Figs. 7–9's sweeps: v̄0 pair × e, v̄0 pair × ρ̄, v̄0.
+        let e_axes = || {
+            vec![
+                ("column.normalised_velocity", fs(&self.a_v_pair)),
+                ("particles.restitution", fs(&self.a_e)),
+            ]
+        };
+        let rho_axes = || {
+            vec![
+                ("column.normalised_velocity", fs(&self.a_v_pair)),
+                ("column.relative_density", fs(&self.a_rho)),
+            ]
+        };
+        let v_axes = || vec![("column.normalised_velocity", fs(&self.a_v))];
         let sw = match name {
-            "A_e_w" => data::sweep(
-                name,
-                a_shock(),
-                Mode::Grid,
-                vec![
-                    ("column.normalised_velocity", fs(&self.a_v_pair)),
-                    ("particles.restitution", fs(&self.a_e)),
-                ],
-            ),
-            "A_rho_w" => data::sweep(
-                name,
-                a_shock(),
-                Mode::Grid,
-                vec![
-                    ("column.normalised_velocity", fs(&self.a_v_pair)),
-                    ("column.relative_density", fs(&self.a_rho)),
-                ],
-            ),
-            "A_v_w" => data::sweep(
-                name,
-                a_shock(),
-                Mode::Grid,
-                vec![("column.normalised_velocity", fs(&self.a_v))],
-            ),
+            "A_e_w" => data::sweep(name, a_shock(), Mode::Grid, e_axes()),
+            "A_rho_w" => data::sweep(name, a_shock(), Mode::Grid, rho_axes()),
+            "A_v_w" => data::sweep(name, a_shock(), Mode::Grid, v_axes()),
             "A_5b" => data::sweep(
                 name,
                 self.a_base(self.a5_end, self.a5_window, self.a5_interval),
                 Mode::Grid,
                 vec![("model.kind", models3)],
             ),
-            "A_e" => data::sweep(
-                name,
-                a_main(),
-                Mode::Grid,
-                vec![
-                    ("column.normalised_velocity", fs(&self.a_v_pair)),
-                    ("particles.restitution", fs(&self.a_e)),
-                ],
-            ),
+            "A_e" => data::sweep(name, a_main(), Mode::Grid, e_axes()),
             "A_mu" => data::sweep(
                 name,
                 a_main(),
                 Mode::Grid,
                 vec![("particles.friction", fs(&self.a_mu))],
             ),
-            "A_rho" => data::sweep(
-                name,
-                a_main(),
-                Mode::Grid,
-                vec![
-                    ("column.normalised_velocity", fs(&self.a_v_pair)),
-                    ("column.relative_density", fs(&self.a_rho)),
-                    ("model.kind", models3),
-                ],
-            ),
-            "A_v" => data::sweep(
-                name,
-                a_main(),
-                Mode::Grid,
-                vec![("column.normalised_velocity", fs(&self.a_v))],
-            ),
+            "A_rho" => {
+                let mut axes = rho_axes();
+                axes.push(("model.kind", models3));
+                data::sweep(name, a_main(), Mode::Grid, axes)
+            }
+            "A_v" => data::sweep(name, a_main(), Mode::Grid, v_axes()),
             "B_M" => data::sweep(
                 name,
                 self.b_base(),
