@@ -149,46 +149,9 @@ pub fn run_foam(c: &Case, model: ModelKind, elements: Option<usize>) -> Result<F
             })
         }
         ModelKind::FoamFe => {
-            let cfg = fe_config(c, elements);
-            let (h, structure_rows) = if let TargetSpec::Sandwich(spec) = &c.target {
-                let mut srows = vec![];
-                let (h, s) = foam::run_fe_sandwich(
-                    &mat,
-                    c.v0,
-                    column(c),
-                    spec,
-                    &cfg,
-                    c.end_time,
-                    c.output_interval,
-                    |_, s| srows.push(crate::sandwich::row(s)),
-                )
-                .map_err(|e| match e {
-                    foam::FoamError::CoreCollapsed { .. } => CaseError::Sandwich(e),
-                    e => CaseError::Foam(e),
-                })?;
-                structure = Some(s);
-                (h, Some(srows))
-            } else {
-                let h = foam::run_fe(
-                    &mat,
-                    c.v0,
-                    column(c),
-                    target(c),
-                    &cfg,
-                    c.end_time,
-                    c.output_interval,
-                )?;
-                (h, None)
-            };
-            let mut rows = rows_from_history(c, &h);
-            if let Some(srows) = structure_rows {
-                for (r, s) in rows.iter_mut().zip(srows) {
-                    r.structure = Some(s);
-                }
-            }
-            // The FE model runs to the first output time at or after the end.
-            rows.retain(|r| r.t <= c.end_time * (1.0 + 1e-9));
-            (rows, cfg.elements, h.steps, h.dt)
+            let (rows, s, n, steps, dt) = fe_rows(c, &mat, elements)?;
+            structure = s;
+            (rows, n, steps, dt)
         }
         ModelKind::FoamAnalytic => match c.target {
             TargetSpec::Fixed => (fixed_analytic(c)?, 0, 0, c.output_interval),
@@ -220,6 +183,57 @@ pub fn run_foam(c: &Case, model: ModelKind, elements: Option<usize>) -> Result<F
         },
         structure,
     })
+}
+
+/// The FE model's rows (with the structure's columns for a sandwich), the structure at the end,
+/// and the elements, steps and Δt of the run.
+#[allow(clippy::type_complexity)]
+fn fe_rows(
+    c: &Case,
+    mat: &FoamMaterial,
+    elements: Option<usize>,
+) -> Result<(Vec<Row>, Option<foam::sandwich::Sandwich>, usize, u64, f64), CaseError> {
+    let cfg = fe_config(c, elements);
+    let mut structure = None;
+    let (h, structure_rows) = if let TargetSpec::Sandwich(spec) = &c.target {
+        let mut srows = vec![];
+        let (h, s) = foam::run_fe_sandwich(
+            mat,
+            c.v0,
+            column(c),
+            spec,
+            &cfg,
+            c.end_time,
+            c.output_interval,
+            |_, s| srows.push(crate::sandwich::row(s)),
+        )
+        .map_err(|e| match e {
+            foam::FoamError::CoreCollapsed { .. } => CaseError::Sandwich(e),
+            e => CaseError::Foam(e),
+        })?;
+        structure = Some(s);
+        (h, Some(srows))
+    } else {
+        let h = foam::run_fe(
+            mat,
+            c.v0,
+            column(c),
+            target(c),
+            &cfg,
+            c.end_time,
+            c.output_interval,
+        )?;
+        (h, None)
+    };
+    let mut rows = rows_from_history(c, &h);
+    if let Some(srows) = structure_rows {
+        for (r, s) in rows.iter_mut().zip(srows) {
+            r.structure = Some(s);
+        }
+    }
+    // The FE model runs to the first output time at or after the end.
+    rows.retain(|r| r.t <= c.end_time * (1.0 + 1e-9));
+    Ok((rows, structure, cfg.elements, h.steps, h.dt))
 }
 
 /// Keep rows up to the first one at which the steady criterion holds.
