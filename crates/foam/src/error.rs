@@ -71,14 +71,16 @@ pub enum FoamError {
     /// A sandwich core element has collapsed to zero length: its linear densified law cannot
     /// carry the pressure (see `sandwich::Sandwich::collapsed`).
     #[error(
-        "the sandwich core collapsed at t = {time:e} s (element {element}): a densified core          carries at most core.modulus x (1 - core.densification_strain) = {limit:e} Pa; raise          core.modulus or core.thickness"
+        "the sandwich core collapsed at t = {time:e} s (element {element}): a densified core \
+         carries at most core.modulus x (1 - core.densification_strain) = {limit:e} Pa; raise \
+         core.modulus or core.thickness"
     )]
     CoreCollapsed {
-        /// Time of the row at which it was found [s].
+        /// Time of the row at which it was found \[s\].
         time: f64,
         /// The first collapsed element (0 at the front face).
         element: usize,
-        /// E_c (1 − ε_D,c) [Pa].
+        /// E_c (1 − ε_D,c) \[Pa\].
         limit: f64,
     },
     /// The run would record more output rows than allowed.

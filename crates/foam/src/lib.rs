@@ -10,7 +10,7 @@
 //! * [`ode`]: the plastic-collision model of §4.4 (Eqs. 21a–c), integrated by RK4, with its
 //!   analytic solution;
 //! * [`fe`]: a 1D Lagrangian finite-element model of the foam (Appendix A) hitting a fixed
-//!   or free rigid target through a compression-only contact;
+//!   or free rigid target, or a sandwich structure, through a compression-only contact;
 //! * [`sandwich`]: the sandwich structure a column may strike (front face, crushable core as
 //!   a 1D Lagrangian column, free or supported back face), with the closed forms of its
 //!   stage-II response.

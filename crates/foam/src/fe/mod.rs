@@ -1,5 +1,6 @@
 //! One-dimensional Lagrangian finite-element model of the foam analogue (paper Appendix A,
-//! docs/physics.md §6), for a fixed or free rigid target.
+//! docs/physics.md §6), for a fixed or free rigid target, and ([`sandwich`]) for a sandwich
+//! structure.
 //!
 //! # Model
 //! * **Kinematics.** A column of N two-node linear elements of equal reference length

@@ -13,9 +13,9 @@ const HEAD: usize = 7;
 #[derive(Clone, Debug)]
 pub struct Sandwich {
     spec: SandwichSpec,
-    /// Reference element length h [m].
+    /// Reference element length h \[m\].
     h: f64,
-    /// Node positions x2 [m], N + 1 (node 0 the front face, N the back face).
+    /// Node positions x2 \[m\], N + 1 (node 0 the front face, N the back face).
     x: Vec<f64>,
     /// Node velocities x2 [m/s] at the last half step, and at the one before.
     v: Vec<f64>,
@@ -24,9 +24,9 @@ pub struct Sandwich {
     m: Vec<f64>,
     /// Plastic strain of each element.
     eps_p: Vec<f64>,
-    /// Stress of each element at the last step [Pa], compressive positive.
+    /// Stress of each element at the last step \[Pa\], compressive positive.
     sigma: Vec<f64>,
-    /// Largest stable step [s].
+    /// Largest stable step \[s\].
     dt_max: f64,
     /// Energy dissipated in plastic flow [J/m²].
     dissipated: f64,
@@ -35,13 +35,13 @@ pub struct Sandwich {
     /// Impulse of the support on the back face, along +x2 [N·s/m²] (the momentum that
     /// reached the support).
     support_impulse: f64,
-    /// Largest compression of the core x_0 − x_N shortening [m].
+    /// Largest compression of the core x_0 − x_N shortening \[m\].
     max_compression: f64,
     /// Work of the sand's pressure on the front face [J/m²].
     work_in: f64,
     /// Kinetic energy the support's plastic stops took [J/m²].
     support_loss: f64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     t: f64,
 }
 
@@ -90,12 +90,12 @@ impl Sandwich {
         &self.spec
     }
 
-    /// The largest stable time step [s].
+    /// The largest stable time step \[s\].
     pub fn stable_dt(&self) -> f64 {
         self.dt_max
     }
 
-    /// Advance by `dt` [s] under the sand's pressure `p` [Pa] (compressive, pushing the front
+    /// Advance by `dt` \[s\] under the sand's pressure `p` \[Pa\] (compressive, pushing the front
     /// face along −x2), in as many equal substeps as stability needs.
     pub fn advance(&mut self, dt: f64, p: f64) {
         // Nothing to do for a zero, negative or NaN step.
@@ -109,7 +109,7 @@ impl Sandwich {
         }
     }
 
-    /// One central-difference step of `dt` [s] ≤ [`Sandwich::stable_dt`].
+    /// One central-difference step of `dt` \[s\] ≤ [`Sandwich::stable_dt`].
     fn step(&mut self, dt: f64, p: f64) {
         let c = self.spec.core;
         let n = self.eps_p.len();
@@ -176,23 +176,23 @@ impl Sandwich {
         self.t += dt;
     }
 
-    /// Front face position x2 [m] and velocity [m/s].
+    /// Front face position x2 \[m\] and velocity [m/s].
     pub fn front(&self) -> (f64, f64) {
         (self.x[0], self.v[0])
     }
 
-    /// Back face position x2 [m] and velocity [m/s].
+    /// Back face position x2 \[m\] and velocity [m/s].
     pub fn back(&self) -> (f64, f64) {
         let n = self.x.len() - 1;
         (self.x[n], self.v[n])
     }
 
-    /// Core compression h_c − (x_0 − x_N) [m].
+    /// Core compression h_c − (x_0 − x_N) \[m\].
     pub fn compression(&self) -> f64 {
         self.spec.core.thickness - (self.x[0] - self.x[self.x.len() - 1])
     }
 
-    /// The largest compression so far [m].
+    /// The largest compression so far \[m\].
     pub fn max_compression(&self) -> f64 {
         self.max_compression
     }
@@ -278,7 +278,7 @@ impl Sandwich {
         self.eps_p.iter().all(|&e| e >= d)
     }
 
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub fn time(&self) -> f64 {
         self.t
     }

@@ -48,15 +48,15 @@ pub enum Back {
 /// The crushable core.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CoreSpec {
-    /// Thickness h_c [m], > 0.
+    /// Thickness h_c \[m\], > 0.
     pub thickness: f64,
     /// Density ρ_c [kg/m³], > 0.
     pub density: f64,
-    /// Crush (plateau) stress σ_c [Pa], > 0.
+    /// Crush (plateau) stress σ_c \[Pa\], > 0.
     pub crush_stress: f64,
     /// Densification strain ε_D,c, in (0, 1).
     pub densification_strain: f64,
-    /// Elastic modulus E_c [Pa], > 0 (loading and unloading).
+    /// Elastic modulus E_c \[Pa\], > 0 (loading and unloading).
     pub modulus: f64,
     /// Elements N, at least 1.
     pub elements: usize,
@@ -122,9 +122,9 @@ impl SandwichSpec {
 pub struct StageTwo {
     /// Common velocity [m/s].
     pub common_velocity: f64,
-    /// Duration [s].
+    /// Duration \[s\].
     pub time: f64,
-    /// Core compression [m].
+    /// Core compression \[m\].
     pub crush: f64,
     /// Energy dissipated in the core [J/m²].
     pub dissipated: f64,
@@ -132,7 +132,7 @@ pub struct StageTwo {
 
 impl StageTwo {
     /// The closed forms above for face masses `m_f`, `m_b` [kg/m²], `v_f0` [m/s] and `σ_c`
-    /// [Pa].
+    /// \[Pa\].
     pub fn new(m_f: f64, m_b: f64, v_f0: f64, sigma_c: f64) -> StageTwo {
         let m = m_f * m_b / (m_f + m_b);
         StageTwo {
