@@ -170,14 +170,11 @@ impl<'a> Select<'a> for Vec<Rec<'a>> {
     }
 }
 
-/// The name ([`Rec::name`]) of the first run whose `key` (axis or summary number) is `x`,
-/// compared to 1e-9; empty when none is.
+/// The name ([`Rec::name`]) of the first run whose axis `key` has value `x` ([`Rec::is`]);
+/// empty when none has.
 pub fn name_at(recs: &[Rec], key: &str, x: f64) -> String {
     recs.iter()
-        .find(|r| {
-            let v = r.num(key);
-            v == x || (v - x).abs() <= 1e-9 * x.abs().max(1e-300)
-        })
+        .find(|r| r.is(key, x))
         .map(Rec::name)
         .unwrap_or_default()
 }
