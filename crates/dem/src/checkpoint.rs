@@ -248,8 +248,9 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
             start,
             nbr,
             xi,
-            reach: 0,
+            ..ListChunk::default()
         };
+        chunk.set_rows();
         chunk.measure_reach(c);
         chunks.push(chunk);
     }

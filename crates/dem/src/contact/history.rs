@@ -138,12 +138,13 @@ mod tests {
     #[test]
     fn each_contact_is_found_from_both_discs() {
         // Disc 0 touches 2 (ξ = 0.5) and lists 1 with no contact; disc 1 touches 2 (ξ = −0.25).
-        let chunk = ListChunk {
+        let mut chunk = ListChunk {
             start: vec![0, 2, 3, 3],
             nbr: vec![1, 2, 2],
             xi: vec![0.0, 0.5, -0.25],
-            reach: 0,
+            ..ListChunk::default()
         };
+        chunk.set_rows();
         let ids = [10, 11, 12];
         let mut t = OldContacts::default();
         t.gather(std::slice::from_ref(&chunk), &ids, 3);

@@ -214,6 +214,7 @@ impl NeighborList {
             let hi = (lo + CHUNK).min(n_all);
             chunk.start.clear();
             chunk.nbr.clear();
+            chunk.row.clear();
             chunk.xi.clear();
             if lo >= n {
                 // All in the tail: no entries.
@@ -271,6 +272,7 @@ impl NeighborList {
                                 continue;
                             }
                             chunk.nbr.push(j as u32);
+                            chunk.row.push((i - lo) as u8);
                             let key = if sorted { id[j] } else { j as u32 };
                             chunk.xi.push(contacts.get(key));
                         }

@@ -78,6 +78,10 @@ pub struct ListChunk {
     pub start: Vec<u32>,
     /// Array index of the neighbour, above the disc's own.
     pub nbr: Vec<u32>,
+    /// Each entry's row: entry e belongs to the chunk's `row[e]`-th disc, the k with
+    /// `start[k] <= e < start[k+1]` (kept with `nbr`, see [`ListChunk::set_rows`]), so that the
+    /// vector pair pass loads its discs' indices as it loads the partners'.
+    pub row: Vec<u8>,
     /// Tangential history ξ of the pair [m]; 0 when not in contact.
     pub xi: Vec<f64>,
     /// How many chunks ahead the entries reach: chunk c's neighbours all lie in chunks
@@ -85,7 +89,19 @@ pub struct ListChunk {
     pub reach: u32,
 }
 
+// A row fits the byte of [`ListChunk::row`].
+const _: () = assert!(CHUNK <= 256);
+
 impl ListChunk {
+    /// Set [`ListChunk::row`] from `start`.
+    pub fn set_rows(&mut self) {
+        self.row.clear();
+        for (k, w) in self.start.windows(2).enumerate() {
+            let len = w[1].saturating_sub(w[0]) as usize;
+            self.row.extend(std::iter::repeat_n(k as u8, len));
+        }
+    }
+
     /// Set [`ListChunk::reach`] from the entries, for the chunk at position `c`.
     pub fn measure_reach(&mut self, c: usize) {
         let top = self.nbr.iter().max().map_or(0, |&j| j as usize / CHUNK);
@@ -462,7 +478,12 @@ impl NeighborList {
     pub fn heap_bytes(&self) -> usize {
         let lists = |v: &Vec<ListChunk>| -> usize {
             v.iter()
-                .map(|c| c.start.capacity() * 4 + c.nbr.capacity() * 4 + c.xi.capacity() * 8)
+                .map(|c| {
+                    c.start.capacity() * 4
+                        + c.nbr.capacity() * 4
+                        + c.row.capacity()
+                        + c.xi.capacity() * 8
+                })
                 .sum()
         };
         lists(&self.chunks)

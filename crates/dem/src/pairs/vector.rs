@@ -3,10 +3,11 @@
 //! same bits as the scalar pass.
 //!
 //! The chunk's entries are taken in blocks of [`BLK`]. For each block:
-//! 1. `screen` gathers both discs' positions a vector of entries at a time, computes dx, dy
-//!    and r² as the scalar pass does, and compresses the touching entries (their positions in
-//!    the block, discs, partners, dx, dy, r² and ξ) in list order; ξ is zeroed where an entry
-//!    does not touch.
+//! 1. `screen` reads the entries' rows ([`ListChunk::row`]), partners and ξ from the list a
+//!    vector at a time, gathers both discs' positions, computes dx, dy and r² as the scalar
+//!    pass does, and compresses the touching entries (their positions in the block, discs,
+//!    partners, dx, dy, r² and ξ) in list order; ξ is zeroed in the list where an entry does
+//!    not touch.
 //! 2. `law` evaluates [`crate::contact::law`] over the compressed entries only (all lanes
 //!    touching but in the last vector), and leaves each one's force, R·F_t, overlap and new ξ
 //!    in compressed order.
@@ -43,14 +44,8 @@ struct Geometry {
     period: Option<f64>,
 }
 
-/// One block's entries in and the law's outcome out.
+/// One block's touching entries and the law's outcome.
 struct Block {
-    /// Array index of each entry's disc and of its partner (padded to whole vectors with a
-    /// valid index, the chunk's first disc).
-    own: [i32; BLK],
-    nbr: [i32; BLK],
-    /// ξ before the step, +0 where the entry does not touch [m].
-    xi: [f64; BLK],
     /// The touching entries, compressed in list order (valid up to `contacts`, then padded to
     /// a whole vector): their positions in the block, discs and partners, dx, dy [m], r² [m²]
     /// and ξ [m] in; their new ξ, force on the disc [N], R·F_t [N·m] and overlap [m] out.
@@ -71,7 +66,7 @@ struct Block {
 }
 
 thread_local! {
-    /// Each thread's block, made once: zeroing its 14 KiB for every chunk cost about 3% of a
+    /// Each thread's block, made once: zeroing its 10 KiB for every chunk cost about 3% of a
     /// dense run.
     static SCRATCH: RefCell<Option<Box<Block>>> = const { RefCell::new(None) };
 }
@@ -79,9 +74,6 @@ thread_local! {
 impl Block {
     fn new() -> Self {
         Block {
-            own: [0; BLK],
-            nbr: [0; BLK],
-            xi: [0.0; BLK],
             at: [0; BLK],
             c_own: [0; BLK],
             c_nbr: [0; BLK],
@@ -132,18 +124,32 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     let len = fx.len();
     let (fy, tq, untouched) = (&mut fy[..len], &mut tq[..len], &mut untouched[..len]);
     let rows = CHUNK.min(n - base);
-    // The gathers below read x[i] for i = base + k (k < rows) and x[j] for every listed j.
-    assert!(base + rows <= np && np <= i32::MAX as usize);
     let (start, end) = (list.start[0] as usize, list.start[rows] as usize);
+    // The gathers below read x[base + row] and x[j] for every entry's row and partner j: check
+    // both against the discs once per chunk (panicking, as the scalar pass's indexing would).
+    let top = list.nbr[start..end].iter().copied().max().unwrap_or(0) as usize;
+    assert!(top < np, "neighbour index {top} out of range ({np} discs)");
+    let last = list.row[start..end].iter().copied().max().unwrap_or(0) as usize;
+    assert!(
+        base + last < np && np <= i32::MAX as usize,
+        "row {last} of the chunk at {base} out of range ({np} discs)"
+    );
+    debug_assert!(list.row[start..end]
+        .iter()
+        .enumerate()
+        .all(
+            |(e, &k)| (list.start[k as usize]..list.start[k as usize + 1])
+                .contains(&((start + e) as u32))
+        ));
     SCRATCH.with_borrow_mut(|scratch| {
         let blk = scratch.get_or_insert_with(|| Box::new(Block::new()));
-        // SAFETY: the caller's contract, and the block's contents are overwritten by each
-        // block's `load_block` and `screen` before they are read.
+        // SAFETY: the caller's contract, the indices checked above, and the block's contents
+        // are overwritten by each block's `screen` before they are read.
         unsafe {
             blocks::<L>(
                 blk,
                 list,
-                (base, gbase, np),
+                (base, gbase),
                 (start, end),
                 (x, y, vx, vy, omega),
                 (fx, fy, tq, untouched),
@@ -160,13 +166,14 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
 /// docs), the outcome added to `st`.
 ///
 /// # Safety
-/// As [`chunk_pass`].
+/// As [`chunk_pass`], and every partner and row of entries `start..end` indexes a disc of the
+/// five slices (as `chunk_pass` checks).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 unsafe fn blocks<L: Lanes>(
     blk: &mut Block,
     list: &mut ListChunk,
-    (base, gbase, np): (usize, usize, usize),
+    (base, gbase): (usize, usize),
     (start, end): (usize, usize),
     (x, y, vx, vy, omega): Kinematics,
     (fx, fy, tq, untouched): Shares,
@@ -182,16 +189,13 @@ unsafe fn blocks<L: Lanes>(
     let mut row = usize::MAX;
     let mut f = Vec2::ZERO;
     let mut t = 0.0;
-    let mut fill_row = 0;
     let mut lo = start;
     while lo < end {
         let hi = (lo + BLK).min(end);
-        fill_row = load_block::<L>(blk, list, base, lo, hi, fill_row, np);
-        // SAFETY: the caller's contract (L's instructions), and `screen` and `law` read the
-        // five slices only at the indices in `blk.own`/`blk.nbr`, which are below their common
-        // length `np` (the discs' by the assert above, the partners' checked by `load_block`).
+        // SAFETY: the caller's contract (L's instructions, and the indices `screen` and `law`
+        // gather at: the entries' rows and partners, and their compressed copies).
         unsafe {
-            screen::<L>(blk, hi - lo, (x, y), g);
+            screen::<L>(blk, list, base, (lo, hi), (x, y), g);
             law_pass::<L>(blk, (vx, vy, omega), model, g);
         }
         let touching = blk.contacts;
@@ -209,7 +213,6 @@ unsafe fn blocks<L: Lanes>(
             }
         }
         let xi = &mut list.xi[lo..hi];
-        xi.copy_from_slice(&blk.xi[..hi - lo]);
         for k in 0..touching {
             xi[blk.at[k] as usize] = blk.c_xi[k];
             let (i, j) = (blk.c_own[k] as usize, blk.c_nbr[k] as usize);
@@ -247,111 +250,118 @@ fn add_row((fx, fy, tq, untouched): Shares, kl: usize, f: Vec2, t: f64) {
     untouched[kl] = false;
 }
 
-/// Fill the block with entries `lo..hi` (at most [`BLK`]): their discs (rows from `row`, the
-/// row of entry `lo`, on), partners and ξ, the last vector padded. Panics, as the scalar pass's
-/// indexing would, if a partner lies outside the `np` discs. Returns the row of entry `hi` (the
-/// last row beginning at or before it).
-#[inline(always)]
-fn load_block<L: Lanes>(
-    blk: &mut Block,
-    list: &ListChunk,
-    base: usize,
-    lo: usize,
-    hi: usize,
-    row: usize,
-    np: usize,
-) -> usize {
-    let m = hi - lo;
-    // Row of each entry without a branch per entry: mark where each later row begins, then
-    // count the marks (an empty row marks the same place as the next).
-    let mut mark = [0i32; BLK];
-    let mut k = row + 1;
-    while k < list.start.len() && (list.start[k] as usize) < hi {
-        mark[list.start[k] as usize - lo] += 1;
-        k += 1;
-    }
-    let mut r = (base + row) as i32;
-    for (o, &d) in blk.own[..m].iter_mut().zip(&mark[..m]) {
-        r += d;
-        *o = r;
-    }
-    // The row of entry hi: the last row that begins at or before it.
-    while k < list.start.len() && list.start[k] as usize <= hi {
-        k += 1;
-    }
-    let row = k - 1;
-    let top = list.nbr[lo..hi].iter().copied().max().unwrap_or(0) as usize;
-    assert!(top < np, "neighbour index {top} out of range ({np} discs)");
-    for (d, &j) in blk.nbr[..m].iter_mut().zip(&list.nbr[lo..hi]) {
-        *d = j as i32;
-    }
-    blk.xi[..m].copy_from_slice(&list.xi[lo..hi]);
-    let padded = m.next_multiple_of(L::N);
-    blk.own[m..padded].fill(base as i32);
-    blk.nbr[m..padded].fill(base as i32);
-    blk.xi[m..padded].fill(0.0);
-    row
-}
-
-/// The touching test over the block's first `m` entries, a vector at a time: the touching
-/// entries compressed in list order (see [`Block`]), padded with copies of the first entry to
-/// a whole vector, their number in `blk.contacts`, and ξ set to +0 where an entry does not
-/// touch. dx, dy and r² as the scalar pass computes them.
+/// The touching test over entries `lo..hi` (at most [`BLK`]) of the chunk at disc `base`, a
+/// vector at a time, read from the list in place (the last, partial vector from a copy padded
+/// with the chunk's first disc): the touching entries compressed in list order (see
+/// [`Block`]), padded with copies of the chunk's first disc to a whole vector, their number in
+/// `blk.contacts`, and ξ set to +0 in the list where an entry does not touch. dx, dy and r²
+/// as the scalar pass computes them.
 ///
 /// # Safety
-/// The processor runs `L`'s instructions, and every index in `blk.own[..m]` and
-/// `blk.nbr[..m]` (rounded up to whole vectors) is below the length of both slices.
+/// The processor runs `L`'s instructions, and `base` and `base` plus every row, and every
+/// partner, of entries `lo..hi` are below the length of both slices.
 #[inline(always)]
-unsafe fn screen<L: Lanes>(blk: &mut Block, m: usize, (x, y): (&[f64], &[f64]), g: &Geometry) {
-    // SAFETY: (every load, store and gather) v + N ≤ BLK, as BLK is a multiple of N and
-    // v < m ≤ BLK; a compressed store writes at most N values at nt ≤ v; every index is below
-    // the slices' length (the caller's contract).
+unsafe fn screen<L: Lanes>(
+    blk: &mut Block,
+    list: &mut ListChunk,
+    base: usize,
+    (lo, hi): (usize, usize),
+    (x, y): (&[f64], &[f64]),
+    g: &Geometry,
+) {
+    let m = hi - lo;
+    let whole = m - m % L::N;
+    let (rows, nbr, xi) = (&list.row[lo..hi], &list.nbr[lo..hi], &mut list.xi[lo..hi]);
+    // SAFETY: each vector's reads and writes at v lie in entries v..v + N of the three slices
+    // (v + N ≤ whole ≤ m), or in the staged copies of N values; the compressed stores write at
+    // most N values at nt ≤ v < BLK, within the block's arrays (BLK is a multiple of N); the
+    // gathers' indices are below the slices' length (the caller's contract, the staged padding
+    // is `base`); a u32 partner below the slices' length is a non-negative i32.
     unsafe {
-        let d2 = L::splat(g.d2);
-        let zero = L::splat(0.0);
+        let all = L::first(L::N);
         let mut nt = 0usize;
-        for v in (0..m).step_by(L::N) {
-            let live = L::first(m - v);
-            let ii = L::load_idx(blk.own.as_ptr().add(v));
-            let jj = L::load_idx(blk.nbr.as_ptr().add(v));
-            let xi = L::gather(x.as_ptr(), ii);
-            let yi = L::gather(y.as_ptr(), ii);
-            let xj = L::gather(x.as_ptr(), jj);
-            let yj = L::gather(y.as_ptr(), jj);
-            let mut dx = xj - xi;
-            if let Some(w) = g.period {
-                // min_image: d − w above w/2, d + w below −w/2.
-                let wv = L::splat(w);
-                let above = dx.gt(L::splat(0.5 * w));
-                let below = dx.lt(L::splat(-0.5 * w));
-                dx = L::select(above, dx - wv, L::select(below, dx + wv, dx));
-            }
-            let dy = yj - yi;
-            let r2 = dx * dx + dy * dy;
-            let touch = r2.lt(d2) & live;
-            let old = L::load(blk.xi.as_ptr().add(v));
-            L::select(touch, old, zero).store(blk.xi.as_mut_ptr().add(v));
-            L::compress_idx(L::iota(v as i32), touch, blk.at.as_mut_ptr().add(nt));
-            L::compress_idx(ii, touch, blk.c_own.as_mut_ptr().add(nt));
-            L::compress_idx(jj, touch, blk.c_nbr.as_mut_ptr().add(nt));
-            dx.compress(touch, blk.dx.as_mut_ptr().add(nt));
-            dy.compress(touch, blk.dy.as_mut_ptr().add(nt));
-            r2.compress(touch, blk.r2.as_mut_ptr().add(nt));
-            old.compress(touch, blk.c_xi.as_mut_ptr().add(nt));
-            nt += L::bits(touch).count_ones() as usize;
+        for v in (0..whole).step_by(L::N) {
+            let ii = L::load_rows(rows.as_ptr().add(v), base as i32);
+            let jj = L::load_idx(nbr.as_ptr().add(v) as *const i32);
+            let old = L::load(xi.as_ptr().add(v));
+            let kept = screen_vector::<L>(blk, &mut nt, v, (ii, jj, old, all), (x, y), g);
+            kept.store(xi.as_mut_ptr().add(v));
         }
-        // Padding: the first entry (valid indices; its results are never read).
+        if whole < m {
+            let rest = m - whole;
+            let (mut r, mut j, mut o) = ([0u8; 8], [base as i32; 8], [0.0f64; 8]);
+            r[..rest].copy_from_slice(&rows[whole..]);
+            for (d, &s) in j.iter_mut().zip(&nbr[whole..]) {
+                *d = s as i32;
+            }
+            o[..rest].copy_from_slice(&xi[whole..]);
+            let ii = L::load_rows(r.as_ptr(), base as i32);
+            let jj = L::load_idx(j.as_ptr());
+            let old = L::load(o.as_ptr());
+            let live = L::first(rest);
+            let kept = screen_vector::<L>(blk, &mut nt, whole, (ii, jj, old, live), (x, y), g);
+            kept.store(o.as_mut_ptr());
+            xi[whole..].copy_from_slice(&o[..rest]);
+        }
+        // Padding: the chunk's first disc with itself (valid indices; its results are never
+        // read).
         let padded = nt.next_multiple_of(L::N);
         for k in nt..padded {
             blk.at[k] = 0;
-            blk.c_own[k] = blk.own[0];
-            blk.c_nbr[k] = blk.nbr[0];
+            blk.c_own[k] = base as i32;
+            blk.c_nbr[k] = base as i32;
             blk.dx[k] = 0.0;
             blk.dy[k] = 0.0;
             blk.r2[k] = g.d2;
             blk.c_xi[k] = 0.0;
         }
         blk.contacts = nt;
+    }
+}
+
+/// The touching test of one vector of entries at block position `v`: discs `ii`, partners
+/// `jj`, ξ `old`, lanes `live`. Compresses the touching ones into the block at `nt` (advanced
+/// past them) and returns ξ with +0 where an entry does not touch.
+///
+/// # Safety
+/// The processor runs `L`'s instructions, the indices are below the length of both slices,
+/// and `nt` + N ≤ [`BLK`].
+#[inline(always)]
+unsafe fn screen_vector<L: Lanes>(
+    blk: &mut Block,
+    nt: &mut usize,
+    v: usize,
+    (ii, jj, old, live): (L::Idx, L::Idx, L, L::Mask),
+    (x, y): (&[f64], &[f64]),
+    g: &Geometry,
+) -> L {
+    // SAFETY: the caller's contract.
+    unsafe {
+        let xi = L::gather(x.as_ptr(), ii);
+        let yi = L::gather(y.as_ptr(), ii);
+        let xj = L::gather(x.as_ptr(), jj);
+        let yj = L::gather(y.as_ptr(), jj);
+        let mut dx = xj - xi;
+        if let Some(w) = g.period {
+            // min_image: d − w above w/2, d + w below −w/2.
+            let wv = L::splat(w);
+            let above = dx.gt(L::splat(0.5 * w));
+            let below = dx.lt(L::splat(-0.5 * w));
+            dx = L::select(above, dx - wv, L::select(below, dx + wv, dx));
+        }
+        let dy = yj - yi;
+        let r2 = dx * dx + dy * dy;
+        let touch = r2.lt(L::splat(g.d2)) & live;
+        let at = *nt;
+        L::compress_idx(L::iota(v as i32), touch, blk.at.as_mut_ptr().add(at));
+        L::compress_idx(ii, touch, blk.c_own.as_mut_ptr().add(at));
+        L::compress_idx(jj, touch, blk.c_nbr.as_mut_ptr().add(at));
+        dx.compress(touch, blk.dx.as_mut_ptr().add(at));
+        dy.compress(touch, blk.dy.as_mut_ptr().add(at));
+        r2.compress(touch, blk.r2.as_mut_ptr().add(at));
+        old.compress(touch, blk.c_xi.as_mut_ptr().add(at));
+        *nt += L::bits(touch).count_ones() as usize;
+        L::select(touch, old, L::splat(0.0))
     }
 }
 

@@ -158,6 +158,11 @@ impl Lanes for F64x4 {
         unsafe { (p as *const [i32; 4]).read_unaligned() }
     }
     #[inline(always)]
+    unsafe fn load_rows(p: *const u8, base: i32) -> [i32; 4] {
+        // SAFETY: the caller's contract (four reads).
+        unsafe { (p as *const [u8; 4]).read_unaligned() }.map(|r| base + r as i32)
+    }
+    #[inline(always)]
     unsafe fn iota(from: i32) -> [i32; 4] {
         [from, from + 1, from + 2, from + 3]
     }

@@ -92,6 +92,14 @@ impl Lanes for F64x8 {
         unsafe { _mm256_loadu_si256(p as *const __m256i) }
     }
     #[inline(always)]
+    unsafe fn load_rows(p: *const u8, base: i32) -> __m256i {
+        // SAFETY: the caller's contract (AVX-512F implies AVX2; eight reads).
+        unsafe {
+            let bytes = _mm_loadl_epi64(p as *const __m128i);
+            _mm256_add_epi32(_mm256_cvtepu8_epi32(bytes), _mm256_set1_epi32(base))
+        }
+    }
+    #[inline(always)]
     unsafe fn iota(from: i32) -> __m256i {
         // SAFETY: the caller's contract (AVX-512F implies AVX2).
         unsafe {

@@ -91,6 +91,11 @@ pub(crate) trait Lanes: Real {
     /// # Safety
     /// As [`Lanes::splat`], and `p` is valid for `N` reads.
     unsafe fn load_idx(p: *const i32) -> Self::Idx;
+    /// `base` plus each of the `N` bytes at `p`.
+    ///
+    /// # Safety
+    /// As [`Lanes::splat`], and `p` is valid for `N` reads.
+    unsafe fn load_rows(p: *const u8, base: i32) -> Self::Idx;
     /// The indices `from`, `from + 1`, … .
     ///
     /// # Safety
@@ -161,6 +166,11 @@ impl Lanes for f64 {
     unsafe fn load_idx(p: *const i32) -> i32 {
         // SAFETY: the caller's contract.
         unsafe { *p }
+    }
+    #[inline(always)]
+    unsafe fn load_rows(p: *const u8, base: i32) -> i32 {
+        // SAFETY: the caller's contract.
+        base + unsafe { *p } as i32
     }
     #[inline(always)]
     unsafe fn iota(from: i32) -> i32 {

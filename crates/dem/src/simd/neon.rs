@@ -126,6 +126,11 @@ impl Lanes for F64x2 {
         unsafe { [*p, *p.add(1)] }
     }
     #[inline(always)]
+    unsafe fn load_rows(p: *const u8, base: i32) -> [i32; 2] {
+        // SAFETY: the caller's contract (two reads).
+        unsafe { [base + *p as i32, base + *p.add(1) as i32] }
+    }
+    #[inline(always)]
     unsafe fn iota(from: i32) -> [i32; 2] {
         [from, from + 1]
     }
