@@ -88,7 +88,7 @@ fn the_committed_quick_walls_verdicts_rejudge_to_themselves() {
 
 #[test]
 fn the_committed_paper_scale_verdicts_rejudge_to_themselves() {
-    rejudge("paper-scale", "5b,7,8a,8b,8c", "paper", 5);
+    rejudge("paper-scale", "5b,7,8a,8b,8c,13,14a,14b,15,16", "paper", 10);
 }
 
 /// Re-run the sweep `file` on a copy of the committed folder `src`: all `points` finished,
