@@ -126,13 +126,17 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     let rows = CHUNK.min(n - base);
     let (start, end) = (list.start[0] as usize, list.start[rows] as usize);
     // The gathers below read x[base + row] and x[j] for every entry's row and partner j: check
-    // both against the discs once per chunk (panicking, as the scalar pass's indexing would).
+    // both once per chunk (panicking, as the scalar pass's indexing would). A row is one of the
+    // chunk's `rows` discs, so base + row < n ≤ np, and its share lies in the group.
     let top = list.nbr[start..end].iter().copied().max().unwrap_or(0) as usize;
-    assert!(top < np, "neighbour index {top} out of range ({np} discs)");
+    assert!(
+        top < np && np <= i32::MAX as usize,
+        "neighbour index {top} out of range ({np} discs)"
+    );
     let last = list.row[start..end].iter().copied().max().unwrap_or(0) as usize;
     assert!(
-        base + last < np && np <= i32::MAX as usize,
-        "row {last} of the chunk at {base} out of range ({np} discs)"
+        last < rows,
+        "row {last} of the chunk at {base} beyond its {rows} discs"
     );
     debug_assert!(list.row[start..end]
         .iter()
