@@ -289,11 +289,27 @@ impl NeighborList {
                                  chunk: &mut ListChunk| {
                     let (runs, nruns) = col_runs(cx, r, g.nx, periodic);
                     let (r0, r1) = (cy.saturating_sub(r).max(row_lo), (cy + r).min(row_hi));
+                    // Within a cell the slots hold increasing store indices (the binning's
+                    // counting sort is stable, and a re-sort lays the store out in that
+                    // order), so a cell whose last disc is not above i holds no partner of
+                    // i's half list, nor do the slots of a cell up to i: those are skipped
+                    // (the rows below i's, and the cells to its left, mostly), which lists
+                    // exactly what the whole run would.
+                    let index = |k: usize| src.map.map_or(k, |m| m[k] as usize);
                     for row in r0..=r1 {
                         let base = (row - row_lo) * g.nx;
                         for &(c0, c1) in &runs[..nruns] {
-                            let a = starts[base + c0] as usize;
                             let b = starts[base + c1 + 1] as usize;
+                            let Some(c) = (c0..=c1).find(|&c| {
+                                let (s, e) = (starts[base + c], starts[base + c + 1]);
+                                e > s && index(e as usize - 1) > i
+                            }) else {
+                                continue;
+                            };
+                            let mut a = starts[base + c] as usize;
+                            while index(a) <= i {
+                                a += 1;
+                            }
                             scan(src, a, b, cut2, max_class, chunk);
                         }
                     }
