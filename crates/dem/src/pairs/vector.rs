@@ -12,10 +12,10 @@
 //!    touching but in the last vector), and leaves each one's force, R·F_t, overlap and new ξ
 //!    in compressed order.
 //! 3. A scalar walk over the compressed entries adds them up as the scalar pass does: each
-//!    disc's sum over its touching entries in list order, added to its share when the next
-//!    row's entries begin, and the partners' shares in entry order; it puts each new ξ back at
-//!    its entry. The entries that do not touch, which the scalar pass skips, are never looked
-//!    at again.
+//!    disc's sum over its touching entries in list order (kept in the block by row, and added
+//!    to its share once the chunk's entries are done), and the partners' shares in entry
+//!    order; it puts each new ξ back at its entry. The walk has no branch on the entries. The
+//!    entries that do not touch, which the scalar pass skips, are never looked at again.
 //!
 //! The geometry's operations are the scalar pass's, one for one, in the same order, and the law
 //! is the scalar pass's own function, so each entry's values are the same bits, and so are the
@@ -24,7 +24,6 @@
 
 use super::{Kinematics, PairStat, Shares};
 use crate::contact::{law, Coeffs, ContactModel};
-use crate::math::Vec2;
 use crate::neighbor::{ListChunk, CHUNK};
 use crate::simd::{Lanes, Real};
 use std::cell::RefCell;
@@ -63,6 +62,12 @@ struct Block {
     /// Touching entries in the block, and their largest overlap [m] (0 if none).
     contacts: usize,
     max_overlap: f64,
+    /// Each of the chunk's rows: its sums over its touching entries so far (F_x, F_y [N],
+    /// τ [N·m]) and whether it has one; cleared as a chunk's pass begins.
+    sum_x: [f64; CHUNK],
+    sum_y: [f64; CHUNK],
+    sum_t: [f64; CHUNK],
+    has: [bool; CHUNK],
 }
 
 thread_local! {
@@ -87,6 +92,10 @@ impl Block {
             overlap: [0.0; BLK],
             contacts: 0,
             max_overlap: 0.0,
+            sum_x: [0.0; CHUNK],
+            sum_y: [0.0; CHUNK],
+            sum_t: [0.0; CHUNK],
+            has: [false; CHUNK],
         }
     }
 }
@@ -153,7 +162,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
             blocks::<L>(
                 blk,
                 list,
-                (base, gbase),
+                (base, gbase, rows),
                 (start, end),
                 (x, y, vx, vy, omega),
                 (fx, fy, tq, untouched),
@@ -177,7 +186,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
 unsafe fn blocks<L: Lanes>(
     blk: &mut Block,
     list: &mut ListChunk,
-    (base, gbase): (usize, usize),
+    (base, gbase, rows): (usize, usize, usize),
     (start, end): (usize, usize),
     (x, y, vx, vy, omega): Kinematics,
     (fx, fy, tq, untouched): Shares,
@@ -185,14 +194,16 @@ unsafe fn blocks<L: Lanes>(
     g: &Geometry,
     st: &mut PairStat,
 ) {
-    // The row being summed (array index; none yet) and its sums so far: the disc's sum over its
-    // touching entries in list order, added to its share once the next row's first touching
-    // entry (or the end of the chunk) is reached, as the scalar pass adds it at the end of the
-    // row (no other share reaches the disc in between: partners have higher indices). A row
-    // with no touching entry adds +0 in the scalar pass, which changes no share (none is −0).
-    let mut row = usize::MAX;
-    let mut f = Vec2::ZERO;
-    let mut t = 0.0;
+    // Each row's sums over its touching entries, in list order from +0, in the block's `sum_*`,
+    // added to the disc's share once the chunk's entries are done, as
+    // the scalar pass adds them at the end of the row. Deferring the add changes no bit: the
+    // share of a chunk's own disc receives nothing after the disc's own row (partners have
+    // higher indices, and no other chunk writes it during this chunk's pass). The scalar pass
+    // also adds a row with no touching entry, +0, which changes no share (none is −0).
+    blk.sum_x[..rows].fill(0.0);
+    blk.sum_y[..rows].fill(0.0);
+    blk.sum_t[..rows].fill(0.0);
+    blk.has[..rows].fill(false);
     let mut lo = start;
     while lo < end {
         let hi = (lo + BLK).min(end);
@@ -216,42 +227,83 @@ unsafe fn blocks<L: Lanes>(
                 st.at = (blk.c_own[k] as u32, blk.c_nbr[k] as u32);
             }
         }
-        let xi = &mut list.xi[lo..hi];
-        for k in 0..touching {
-            xi[blk.at[k] as usize] = blk.c_xi[k];
-            let (i, j) = (blk.c_own[k] as usize, blk.c_nbr[k] as usize);
-            if i != row {
-                if row != usize::MAX {
-                    add_row((fx, fy, tq, untouched), row - gbase, f, t);
-                }
-                row = i;
-                f = Vec2::ZERO;
-                t = 0.0;
-            }
-            let (fcx, fcy, rft) = (blk.fx[k], blk.fy[k], blk.rft[k]);
-            f += Vec2::new(fcx, fcy);
-            t += rft;
-            let jl = j - gbase;
-            fx[jl] -= fcx;
-            fy[jl] -= fcy;
-            tq[jl] += rft;
-            untouched[jl] = false;
-        }
+        walk(
+            blk,
+            &mut list.xi[lo..hi],
+            (base, gbase),
+            (fx, fy, tq, untouched),
+        );
         lo = hi;
     }
-    if row != usize::MAX {
-        add_row((fx, fy, tq, untouched), row - gbase, f, t);
+    // Each row's sums added to its share.
+    let b = &mut *blk;
+    let own = base - gbase..base - gbase + rows;
+    let sums = b.sum_x[..rows]
+        .iter_mut()
+        .zip(&mut b.sum_y[..rows])
+        .zip(&mut b.sum_t[..rows])
+        .zip(&mut b.has[..rows]);
+    let shares = fx[own.clone()]
+        .iter_mut()
+        .zip(&mut fy[own.clone()])
+        .zip(&mut tq[own.clone()])
+        .zip(&mut untouched[own]);
+    for ((((sx, sy), st), has), (((fx, fy), tq), u)) in sums.zip(shares) {
+        *fx += *sx;
+        *fy += *sy;
+        *tq += *st;
+        *u &= !*has;
     }
 }
 
-/// A touching row's sums added to its disc's share `kl`, as the scalar pass adds them at the
-/// end of the row.
+/// The scalar walk over a block's touching entries (see the module docs): each new ξ put back
+/// at its entry of `xi` (the block's part of the list), each force added to its row's sums
+/// and taken from its partner's share, in entry order. No branch on the entries: a row's sums
+/// live in the block, indexed by the row.
 #[inline(always)]
-fn add_row((fx, fy, tq, untouched): Shares, kl: usize, f: Vec2, t: f64) {
-    fx[kl] += f.x;
-    fy[kl] += f.y;
-    tq[kl] += t;
-    untouched[kl] = false;
+fn walk(blk: &mut Block, xi: &mut [f64], (base, gbase): (usize, usize), shares: Shares) {
+    let (fx, fy, tq, untouched) = shares;
+    let touching = blk.contacts;
+    let Block {
+        at,
+        c_own,
+        c_nbr,
+        c_xi,
+        fx: bfx,
+        fy: bfy,
+        rft: brft,
+        sum_x,
+        sum_y,
+        sum_t,
+        has,
+        ..
+    } = blk;
+    let entries = at[..touching]
+        .iter()
+        .zip(&c_own[..touching])
+        .zip(&c_nbr[..touching])
+        .zip(&c_xi[..touching])
+        .zip(
+            bfx[..touching]
+                .iter()
+                .zip(&bfy[..touching])
+                .zip(&brft[..touching]),
+        );
+    for ((((&e, &i), &j), &new_xi), ((&fcx, &fcy), &rft)) in entries {
+        xi[e as usize] = new_xi;
+        // i − base < rows ≤ CHUNK (checked by `chunk_pass`); the mask only spares the bounds
+        // check.
+        let r = (i as usize - base) & (CHUNK - 1);
+        sum_x[r] += fcx;
+        sum_y[r] += fcy;
+        sum_t[r] += rft;
+        has[r] = true;
+        let jl = j as usize - gbase;
+        fx[jl] -= fcx;
+        fy[jl] -= fcy;
+        tq[jl] += rft;
+        untouched[jl] = false;
+    }
 }
 
 /// The touching test over entries `lo..hi` (at most [`BLK`]) of the chunk at disc `base`, a
