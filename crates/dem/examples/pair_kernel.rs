@@ -46,6 +46,7 @@ fn main() {
     let entries = w.neighbors.entries();
     let n = w.len();
     let mut stats = Vec::new();
+    let mut records = Vec::new();
     let period = w.walls.lateral.period();
     pool.install(|| dem::on_pool(|| {
         // The pool's other threads join the team as they start.
@@ -63,6 +64,7 @@ fn main() {
                 dem::team_members(),
             );
             let reps = scale(400);
+            pairs::fill_records(kernel, w.particles(), (0, n), &mut records, &cuts);
             let t = Instant::now();
             for _ in 0..reps {
                 let (particles, neighbors, params) = w.split_mut();
@@ -77,6 +79,7 @@ fn main() {
                     params.dt,
                     &cuts,
                     &mut stats,
+                    &records,
                 );
             }
             let ns = t.elapsed().as_secs_f64() / (reps * entries) as f64 * 1e9;
@@ -102,7 +105,18 @@ fn main() {
             let reps = scale(400);
             let t = Instant::now();
             for _ in 0..reps {
-                integrate::kick_drift(kernel, w.particles_mut(), n, &cuts, 1e-12, 1e-12, 1e-12, fr);
+                let rec = kernel.uses_records().then_some(&mut records[..]);
+                integrate::kick_drift(
+                    kernel,
+                    w.particles_mut(),
+                    n,
+                    &cuts,
+                    1e-12,
+                    1e-12,
+                    1e-12,
+                    fr,
+                    rec,
+                );
                 integrate::kick(w.particles_mut(), n, &cuts, 1e-12, 1e-12);
             }
             times.push(t.elapsed().as_secs_f64() / (reps * n) as f64 * 1e9);

@@ -5,7 +5,7 @@ use crate::boundary::{PlaneChunk, PlaneFound, WallsForce};
 use crate::error::DemError;
 use crate::integrate;
 use crate::neighbor::CHUNK;
-use crate::pairs::{chunk_costs, pair_forces, PairStat};
+use crate::pairs::{chunk_costs, fill_records, pair_forces, PairStat};
 use crate::particles::{Columns, Particles};
 use crate::simd::Kernel;
 use crate::team::{self, chunked, Cuts};
@@ -15,6 +15,9 @@ use crate::world::World;
 #[derive(Clone, Debug, Default)]
 pub struct Pipeline {
     pair_stats: Vec<PairStat>,
+    /// Each active disc's [x, y, v_x, v_y] as the pair pass reads them, where the kernel does
+    /// ([`Kernel::uses_records`]): written by the drift, and again after a rebuild.
+    records: Vec<[f64; 4]>,
     /// Each thread's run of chunks in the step's loops (set at each force evaluation).
     cuts: Cuts,
     /// The passes of the pair forces and the drift (default [`Kernel::best`]; the same bits
@@ -200,6 +203,12 @@ impl Pipeline {
         };
         // Discs from `active` on are the tail, when its drift is deferred (tail.rs).
         let active = w.active_end();
+        let records = if self.kernel.uses_records() {
+            self.records.resize(active, [0.0; 4]);
+            Some(&mut self.records[..])
+        } else {
+            None
+        };
         let drift = integrate::kick_drift(
             self.kernel,
             &mut w.particles,
@@ -209,6 +218,7 @@ impl Pipeline {
             kick.i,
             dt,
             frontier,
+            records,
         );
         if active < w.particles.n_local {
             w.book.tail_lag += 1;
@@ -262,6 +272,7 @@ impl Pipeline {
     /// flight's frontier: both concern only the discs at the top of the disturbed sand.
     fn rebuild(&mut self, w: &mut World, cause: Option<Stale>) -> Result<(), DemError> {
         let period = w.walls.lateral.period();
+        let tail_before = w.book.tail;
         w.sync_tail();
         let skin_m = w.neighbors.mobile_skin(period);
         let (top, reference) = disturbed(w);
@@ -300,6 +311,20 @@ impl Pipeline {
             &self.cuts,
         )?;
         w.settle_tail(limit, sorts);
+        // The rebuild may have moved discs from the span's first row on (wrapped across a
+        // period, re-sorted, the tail's drift replayed): their records again.
+        let moved = if span.is_full() {
+            0
+        } else {
+            span.rows_from.min(tail_before)
+        };
+        fill_records(
+            self.kernel,
+            &w.particles,
+            (moved, w.active_end()),
+            &mut self.records,
+            &self.cuts,
+        );
         check_escape(w)?;
         w.walls.rebuild(
             &w.particles,
@@ -332,6 +357,7 @@ impl Pipeline {
             w.params.dt,
             &self.cuts,
             &mut self.pair_stats,
+            &self.records,
         );
         self.counters.colour_steps += colours as u64;
     }

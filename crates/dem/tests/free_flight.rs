@@ -183,6 +183,57 @@ fn the_deferred_tail_is_bit_identical_to_drifting_every_disc() {
     }
 }
 
+/// Partial rebuilds, the frontier, discs leaving the deferred tail and the periodic wrap all
+/// move discs between the drift and the pair pass: every vector kernel this processor runs
+/// (whose pair pass may read the drift's copies of the kinematics) must still give the scalar
+/// passes' bits. A column of 2400 discs (ten chunks) on the target, so that the compacted
+/// sand below lets rebuilds keep its rows.
+#[test]
+fn with_the_tail_deferred_every_kernel_gives_the_scalar_bits() {
+    let run = |kernel: Kernel, lateral: Lateral| {
+        let pos: Vec<Vec2> = column(2400, 20.0 * D, 300.0 * D, 11)
+            .into_iter()
+            .map(|p| p + Vec2::new(0.0, 10.0 * D))
+            .collect();
+        let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
+        let mut w = World::new(spec(pos, vel, 0.8, 0.7, lateral)).unwrap();
+        w.options.defer_tail = true;
+        let mut pipe = Pipeline::new();
+        pipe.kernel = kernel;
+        let mut most_deferred = 0;
+        for _ in 0..STEPS {
+            pipe.step(&mut w).unwrap();
+            most_deferred = most_deferred.max(w.len() - w.active_end());
+        }
+        w.sync_tail();
+        (w, most_deferred)
+    };
+    const STEPS: usize = 5000;
+    for lateral in [
+        Lateral::Walls { width: 20.0 * D },
+        Lateral::Periodic { width: 20.0 * D },
+    ] {
+        let (a, deferred) = run(Kernel::scalar(), lateral);
+        assert!(deferred > 300, "the tail must engage: {deferred} discs");
+        let partial = a.neighbors.partial_builds;
+        assert!(partial > 0, "partial rebuilds must occur: {partial}");
+        for isa in dem::simd::Isa::ALL {
+            if isa == dem::simd::Isa::Scalar {
+                continue;
+            }
+            let Some(kernel) = Kernel::new(isa) else {
+                eprintln!("skipped: the {isa} kernel (this processor lacks it)");
+                continue;
+            };
+            eprintln!("compared: the {} kernel", kernel.name());
+            let (b, _) = run(kernel, lateral);
+            same_discs(&a, &b);
+            assert_eq!(a.impulses, b.impulses);
+            assert_eq!(a.neighbors.chunks, b.neighbors.chunks);
+        }
+    }
+}
+
 #[test]
 fn a_checkpoint_taken_while_the_tail_lags_restores_exactly() {
     let lateral = Lateral::Walls { width: 20.0 * D };

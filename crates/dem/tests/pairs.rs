@@ -168,8 +168,11 @@ fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
     let mut stats = Vec::new();
     let period = w.walls.lateral.period();
     let n = w.len();
+    let mut records = Vec::new();
     for k in [Kernel::scalar(), kernel] {
         let (particles, neighbors, params) = w.split_mut();
+        let cuts = dem::Cuts::default();
+        pairs::fill_records(k, particles, (0, n), &mut records, &cuts);
         pairs::pair_forces(
             k,
             particles,
@@ -179,8 +182,9 @@ fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
             D,
             period,
             params.dt,
-            &dem::Cuts::default(),
+            &cuts,
             &mut stats,
+            &records,
         );
     }
     stats

@@ -159,6 +159,8 @@ pub struct Frontier {
 /// last rebuild among the non-frozen discs, whether one of them crossed the [`Frontier`], and the
 /// first non-finite disc, if any. Deterministic (max, or and first index do not depend on the
 /// order of reduction). `kernel` picks the scalar loop or the vector one (the same bits).
+/// `records`, when given (at least `n` long), receives each disc's [x, y, v_x, v_y] after the
+/// drift, for the pair pass ([`crate::pairs::fill_records`]).
 #[allow(clippy::too_many_arguments)]
 pub fn kick_drift(
     kernel: Kernel,
@@ -169,6 +171,7 @@ pub fn kick_drift(
     half_dt_i: f64,
     dt: f64,
     fr: Frontier,
+    records: Option<&mut [[f64; 4]]>,
 ) -> DriftStat {
     let Columns {
         x,
@@ -186,7 +189,8 @@ pub fn kick_drift(
         ..
     } = p.columns(n);
     let nchunks = x.len().div_ceil(CHUNK);
-    let parts = chunked!(CHUNK; x, y, vx, vy, omega);
+    let records = records.map(|r| crate::team::Strided::chunks(&mut r[..x.len()], CHUNK));
+    let parts = (chunked!(CHUNK; x, y, vx, vy, omega), records);
     let homes = cuts.homes(nchunks);
     let (fx, fy, tq) = (&*fx, &*fy, &*tq);
     /// One chunk's five position and velocity arrays.
@@ -197,7 +201,7 @@ pub fn kick_drift(
         &'a mut [f64],
         &'a mut [f64],
     );
-    let chunk = |total: &mut DriftStat, c: usize, (x, y, vx, vy, om): Kin| {
+    let chunk = |total: &mut DriftStat, c: usize, ((x, y, vx, vy, om), rec): (Kin, _)| {
         let lo = c * CHUNK;
         let len = x.len();
         let mut c = vector::Chunk {
@@ -213,6 +217,7 @@ pub fn kick_drift(
             yr: &y_ref[lo..lo + len],
             fz: &frozen[lo..lo + len],
             mb: &mobile[lo..lo + len],
+            rec,
         };
         let len = c.len();
         let mut acc = Running::EMPTY;

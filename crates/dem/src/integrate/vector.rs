@@ -9,8 +9,9 @@
 use super::{Frontier, Running};
 use crate::simd::Lanes;
 
-/// The chunk's slices, all of one length: x, y, v_x, v_y, ω (updated) and F_x, F_y, τ, the
-/// reference positions and the frozen and mobile flags (read).
+/// The chunk's slices, all of one length: x, y, v_x, v_y, ω (updated), F_x, F_y, τ, the
+/// reference positions and the frozen and mobile flags (read), and where the pair pass reads
+/// them, the records [x, y, v_x, v_y] (written, see [`crate::pairs::fill_records`]).
 pub(super) struct Chunk<'a> {
     pub x: &'a mut [f64],
     pub y: &'a mut [f64],
@@ -24,6 +25,7 @@ pub(super) struct Chunk<'a> {
     pub yr: &'a [f64],
     pub fz: &'a [bool],
     pub mb: &'a [bool],
+    pub rec: Option<&'a mut [[f64; 4]]>,
 }
 
 impl Chunk<'_> {
@@ -42,6 +44,7 @@ impl Chunk<'_> {
             self.yr.len(),
             self.fz.len(),
             self.mb.len(),
+            self.rec.as_ref().map_or(len, |r| r.len()),
         ];
         assert!(
             lens.iter().all(|&l| l == len),
@@ -92,6 +95,9 @@ pub(super) unsafe fn run<L: Lanes>(
             let y = L::load(c.y.as_ptr().add(k)) + dt * vy;
             x.store(c.x.as_mut_ptr().add(k));
             y.store(c.y.as_mut_ptr().add(k));
+            if let Some(rec) = &mut c.rec {
+                L::store_records(rec.as_mut_ptr().add(k), [x, y, vx, vy]);
+            }
             let yr = L::load(c.yr.as_ptr().add(k));
             let dx = x - L::load(c.xr.as_ptr().add(k));
             let dy = y - yr;

@@ -43,7 +43,8 @@ pub struct PairStat {
 /// from `n` on, a deferred tail, have no entries and keep their zero forces).
 /// `stats` receives one entry per chunk (resized as needed; no allocation once warm). Returns
 /// the number of colours (parallel passes) used. `kernel` picks the pass over each chunk's
-/// rows (the same bits either way).
+/// rows (the same bits either way). `records` holds discs `0..n`'s [x, y, v_x, v_y] where the
+/// kernel reads them ([`fill_records`]; otherwise it is not read).
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces(
     kernel: Kernel,
@@ -56,6 +57,7 @@ pub fn pair_forces(
     dt: f64,
     cuts: &Cuts,
     stats: &mut Vec<PairStat>,
+    records: &[[f64; 4]],
 ) -> usize {
     let n = n.min(p.n_local);
     let nchunks = n.div_ceil(CHUNK).min(lists.len());
@@ -79,6 +81,8 @@ pub fn pair_forces(
         ..
     } = p.columns(n);
     let (x, y, vx, vy, omega) = (&*x, &*y, &*vx, &*vy, &*omega);
+    // The records the vector pass reads where the kernel uses them (checked there).
+    let rec = if kernel.uses_records() { records } else { &[] };
     for colour in 0..colours.min(nunits) {
         // Group g holds unit u = colour + g·colours (the writer) and the units it reaches: its
         // shares are discs lo + g·span .. lo + (g + 1)·span, lo the unit's first disc.
@@ -126,7 +130,7 @@ pub fn pair_forces(
             }
             for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
                 let base = gbase + u * CHUNK;
-                let kin = (x, y, vx, vy, omega);
+                let kin = (x, y, vx, vy, omega, rec);
                 let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
                 let geo = (diameter, period, dt);
                 let args = (list, base, gbase, n, kin, shares, model, geo);
@@ -135,6 +139,41 @@ pub fn pair_forces(
         });
     }
     colours.min(nunits)
+}
+
+/// Write each disc's [x, y, v_x, v_y] of discs `from..n` into `records` (resized to `n`), by
+/// the team, where `kernel`'s pair pass reads them ([`Kernel::uses_records`]); else leave
+/// `records` empty. The drift writes them every step ([`crate::integrate::kick_drift`]); this
+/// is for the first step and after a rebuild, which may move discs from `from` on.
+pub fn fill_records(
+    kernel: Kernel,
+    p: &Particles,
+    (from, n): (usize, usize),
+    records: &mut Vec<[f64; 4]>,
+    cuts: &Cuts,
+) {
+    if !kernel.uses_records() {
+        records.clear();
+        return;
+    }
+    let n = n.min(p.n_local);
+    records.resize(n, [0.0; 4]);
+    let first = from.min(n) / CHUNK;
+    let (x, y, vx, vy) = (&p.x[..n], &p.y[..n], &p.vx[..n], &p.vy[..n]);
+    team::run_homed(
+        Strided::chunks(&mut records[..], CHUNK),
+        cuts.homes(n.div_ceil(CHUNK)),
+        |c, rec| {
+            if c < first {
+                return;
+            }
+            let lo = c * CHUNK;
+            for (k, r) in rec.iter_mut().enumerate() {
+                let i = lo + k;
+                *r = [x[i], y[i], vx[i], vy[i]];
+            }
+        },
+    );
 }
 
 /// An estimate of what each of the first `nchunks` chunks costs per step [ns]: the two
@@ -221,7 +260,14 @@ fn chunk_pass_with(
 }
 
 /// x, y, v_x, v_y, ω of every disc.
-type Kinematics<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64], &'a [f64]);
+type Kinematics<'a> = (
+    &'a [f64],
+    &'a [f64],
+    &'a [f64],
+    &'a [f64],
+    &'a [f64],
+    &'a [[f64; 4]],
+);
 /// A group's slices of F_x, F_y, τ and the untouched flags.
 type Shares<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64], &'a mut [bool]);
 
@@ -234,7 +280,7 @@ fn chunk_pass(
     base: usize,
     gbase: usize,
     n: usize,
-    (x, y, vx, vy, omega): Kinematics,
+    (x, y, vx, vy, omega, _): Kinematics,
     (fx, fy, tq, untouched): Shares,
     model: &ContactModel,
     (diameter, period, dt): (f64, Option<f64>, f64),

@@ -32,6 +32,13 @@ use std::cell::RefCell;
 /// stay in L1.
 const BLK: usize = 128;
 
+/// x and y of every disc, and their records where the lane type reads those
+/// ([`Lanes::RECORDS`]; else empty).
+type Positions<'a> = (&'a [f64], &'a [f64], &'a [[f64; 4]]);
+
+/// v_x, v_y and ω of every disc, and the records as in [`Positions`].
+type Velocities<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [[f64; 4]]);
+
 /// The geometry, as the vector pass needs it.
 #[derive(Clone, Copy)]
 struct Geometry {
@@ -112,7 +119,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     base: usize,
     gbase: usize,
     n: usize,
-    (x, y, vx, vy, omega): Kinematics,
+    (x, y, vx, vy, omega, rec): Kinematics,
     (fx, fy, tq, untouched): Shares,
     model: &ContactModel,
     (diameter, period, dt): (f64, Option<f64>, f64),
@@ -130,6 +137,8 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     };
     let np = x.len();
     let (y, vx, vy, omega) = (&y[..np], &vx[..np], &vy[..np], &omega[..np]);
+    // Records are read only where L uses them, and then must cover every disc.
+    let rec = if L::RECORDS { &rec[..np] } else { &rec[..0] };
     let len = fx.len();
     let (fy, tq, untouched) = (&mut fy[..len], &mut tq[..len], &mut untouched[..len]);
     let rows = CHUNK.min(n - base);
@@ -139,7 +148,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     // chunk's `rows` discs, so base + row < n ≤ np, and its share lies in the group.
     let top = list.nbr[start..end].iter().copied().max().unwrap_or(0) as usize;
     assert!(
-        top < np && np <= i32::MAX as usize,
+        top < np && np <= i32::MAX as usize / 4,
         "neighbour index {top} out of range ({np} discs)"
     );
     let last = list.row[start..end].iter().copied().max().unwrap_or(0) as usize;
@@ -164,7 +173,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
                 list,
                 (base, gbase, rows),
                 (start, end),
-                (x, y, vx, vy, omega),
+                (x, y, vx, vy, omega, rec),
                 (fx, fy, tq, untouched),
                 model,
                 &g,
@@ -188,7 +197,7 @@ unsafe fn blocks<L: Lanes>(
     list: &mut ListChunk,
     (base, gbase, rows): (usize, usize, usize),
     (start, end): (usize, usize),
-    (x, y, vx, vy, omega): Kinematics,
+    (x, y, vx, vy, omega, rec): Kinematics,
     (fx, fy, tq, untouched): Shares,
     model: &ContactModel,
     g: &Geometry,
@@ -210,8 +219,8 @@ unsafe fn blocks<L: Lanes>(
         // SAFETY: the caller's contract (L's instructions, and the indices `screen` and `law`
         // gather at: the entries' rows and partners, and their compressed copies).
         unsafe {
-            screen::<L>(blk, list, base, (lo, hi), (x, y), g);
-            law_pass::<L>(blk, (vx, vy, omega), model, g);
+            screen::<L>(blk, list, base, (lo, hi), (x, y, rec), g);
+            law_pass::<L>(blk, (vx, vy, omega, rec), model, g);
         }
         let touching = blk.contacts;
         st.contacts += touching as u64;
@@ -322,7 +331,7 @@ unsafe fn screen<L: Lanes>(
     list: &mut ListChunk,
     base: usize,
     (lo, hi): (usize, usize),
-    (x, y): (&[f64], &[f64]),
+    pos: Positions,
     g: &Geometry,
 ) {
     let m = hi - lo;
@@ -340,7 +349,7 @@ unsafe fn screen<L: Lanes>(
             let ii = L::load_rows(rows.as_ptr().add(v), base as i32);
             let jj = L::load_idx(nbr.as_ptr().add(v) as *const i32);
             let old = L::load(xi.as_ptr().add(v));
-            let kept = screen_vector::<L>(blk, &mut nt, v, (ii, jj, old, all), (x, y), g);
+            let kept = screen_vector::<L>(blk, &mut nt, v, (ii, jj, old, all), pos, g);
             kept.store(xi.as_mut_ptr().add(v));
         }
         if whole < m {
@@ -355,7 +364,7 @@ unsafe fn screen<L: Lanes>(
             let jj = L::load_idx(j.as_ptr());
             let old = L::load(o.as_ptr());
             let live = L::first(rest);
-            let kept = screen_vector::<L>(blk, &mut nt, whole, (ii, jj, old, live), (x, y), g);
+            let kept = screen_vector::<L>(blk, &mut nt, whole, (ii, jj, old, live), pos, g);
             kept.store(o.as_mut_ptr());
             xi[whole..].copy_from_slice(&o[..rest]);
         }
@@ -388,15 +397,21 @@ unsafe fn screen_vector<L: Lanes>(
     nt: &mut usize,
     v: usize,
     (ii, jj, old, live): (L::Idx, L::Idx, L, L::Mask),
-    (x, y): (&[f64], &[f64]),
+    (x, y, rec): Positions,
     g: &Geometry,
 ) -> L {
     // SAFETY: the caller's contract.
     unsafe {
-        let xi = L::gather(x.as_ptr(), ii);
-        let yi = L::gather(y.as_ptr(), ii);
-        let xj = L::gather(x.as_ptr(), jj);
-        let yj = L::gather(y.as_ptr(), jj);
+        let ((xi, yi), (xj, yj)) = if L::RECORDS {
+            let rec = rec.as_ptr();
+            (L::gather_pair(rec, 0, ii), L::gather_pair(rec, 0, jj))
+        } else {
+            let (x, y) = (x.as_ptr(), y.as_ptr());
+            (
+                (L::gather(x, ii), L::gather(y, ii)),
+                (L::gather(x, jj), L::gather(y, jj)),
+            )
+        };
         let mut dx = xj - xi;
         if let Some(w) = g.period {
             // min_image: d − w above w/2, d + w below −w/2.
@@ -431,7 +446,7 @@ unsafe fn screen_vector<L: Lanes>(
 #[inline(always)]
 unsafe fn law_pass<L: Lanes>(
     blk: &mut Block,
-    (vx, vy, omega): (&[f64], &[f64], &[f64]),
+    (vx, vy, omega, rec): Velocities,
     model: &ContactModel,
     g: &Geometry,
 ) {
@@ -463,10 +478,17 @@ unsafe fn law_pass<L: Lanes>(
             let inv = one / r;
             let n = (dx * inv, dy * inv);
             let overlap = diameter - r;
-            let w = (
-                L::gather(vx.as_ptr(), ii) - L::gather(vx.as_ptr(), jj),
-                L::gather(vy.as_ptr(), ii) - L::gather(vy.as_ptr(), jj),
-            );
+            let ((vxi, vyi), (vxj, vyj)) = if L::RECORDS {
+                let rec = rec.as_ptr();
+                (L::gather_pair(rec, 1, ii), L::gather_pair(rec, 1, jj))
+            } else {
+                let (vx, vy) = (vx.as_ptr(), vy.as_ptr());
+                (
+                    (L::gather(vx, ii), L::gather(vy, ii)),
+                    (L::gather(vx, jj), L::gather(vy, jj)),
+                )
+            };
+            let w = (vxi - vxj, vyi - vyj);
             let spin = radius * (L::gather(omega.as_ptr(), ii) + L::gather(omega.as_ptr(), jj));
             let mut xi = L::load(blk.c_xi.as_ptr().add(v));
             let f = law(&c, overlap, n, w, spin, dt, &mut xi);

@@ -134,6 +134,7 @@ impl F64x4 {
 
 impl Lanes for F64x4 {
     const N: usize = 4;
+    const RECORDS: bool = true;
     type Mask = M4;
     type Idx = [i32; 4];
 
@@ -174,6 +175,38 @@ impl Lanes for F64x4 {
         unsafe {
             let at = |k: usize| *base.offset(idx[k] as isize);
             F64x4(_mm256_setr_pd(at(0), at(1), at(2), at(3)))
+        }
+    }
+    #[inline(always)]
+    unsafe fn gather_pair(rec: *const [f64; 4], half: usize, idx: [i32; 4]) -> (F64x4, F64x4) {
+        // Each lane's two values in one 16-byte load, two lanes to a register, then unpacked:
+        // four loads and two shuffles for both, against eight loads and four inserts.
+        // SAFETY: the caller's contract (AVX2, indices in bounds, half ≤ 1).
+        unsafe {
+            let at =
+                |k: usize| _mm_loadu_pd((rec.offset(idx[k] as isize) as *const f64).add(2 * half));
+            let a = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(at(0)), at(2));
+            let b = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(at(1)), at(3));
+            (
+                F64x4(_mm256_unpacklo_pd(a, b)),
+                F64x4(_mm256_unpackhi_pd(a, b)),
+            )
+        }
+    }
+    #[inline(always)]
+    unsafe fn store_records(rec: *mut [f64; 4], [a, b, c, d]: [F64x4; 4]) {
+        // The 4 × 4 transpose: pairs of lanes unpacked, then the halves exchanged.
+        // SAFETY: the caller's contract (AVX2, four records writable).
+        unsafe {
+            let ab0 = _mm256_unpacklo_pd(a.0, b.0); // a0 b0 | a2 b2
+            let ab1 = _mm256_unpackhi_pd(a.0, b.0); // a1 b1 | a3 b3
+            let cd0 = _mm256_unpacklo_pd(c.0, d.0); // c0 d0 | c2 d2
+            let cd1 = _mm256_unpackhi_pd(c.0, d.0); // c1 d1 | c3 d3
+            let p = rec as *mut f64;
+            _mm256_storeu_pd(p, _mm256_permute2f128_pd::<0x20>(ab0, cd0));
+            _mm256_storeu_pd(p.add(4), _mm256_permute2f128_pd::<0x20>(ab1, cd1));
+            _mm256_storeu_pd(p.add(8), _mm256_permute2f128_pd::<0x31>(ab0, cd0));
+            _mm256_storeu_pd(p.add(12), _mm256_permute2f128_pd::<0x31>(ab1, cd1));
         }
     }
     #[inline(always)]

@@ -68,6 +68,7 @@ impl Real for F64x8 {
 
 impl Lanes for F64x8 {
     const N: usize = 8;
+    const RECORDS: bool = false;
     type Mask = u8;
     type Idx = __m256i;
 
@@ -113,6 +114,36 @@ impl Lanes for F64x8 {
     unsafe fn gather(base: *const f64, idx: __m256i) -> F64x8 {
         // SAFETY: the caller's contract (AVX-512F, indices in bounds).
         F64x8(unsafe { _mm512_i32gather_pd::<8>(idx, base) })
+    }
+    #[inline(always)]
+    unsafe fn gather_pair(rec: *const [f64; 4], half: usize, idx: __m256i) -> (F64x8, F64x8) {
+        // Two gathers at 4 · index + 2h and one past it.
+        // SAFETY: the caller's contract (AVX-512F implies AVX2; indices in bounds, 4 · index
+        // fits an i32, half ≤ 1).
+        unsafe {
+            let at = _mm256_add_epi32(
+                _mm256_slli_epi32::<2>(idx),
+                _mm256_set1_epi32(2 * half as i32),
+            );
+            let base = rec as *const f64;
+            (
+                F64x8(_mm512_i32gather_pd::<8>(at, base)),
+                F64x8(_mm512_i32gather_pd::<8>(at, base.add(1))),
+            )
+        }
+    }
+    #[inline(always)]
+    unsafe fn store_records(rec: *mut [f64; 4], v: [F64x8; 4]) {
+        // Not on the AVX-512 passes' path (they gather from the per-disc arrays); lane by lane.
+        let mut lanes = [[0.0; 8]; 4];
+        for (l, v) in lanes.iter_mut().zip(v) {
+            v.to_array(l);
+        }
+        let [a, b, c, d] = lanes;
+        for (k, (((a, b), c), d)) in a.into_iter().zip(b).zip(c).zip(d).enumerate() {
+            // SAFETY: the caller's contract (eight records writable).
+            unsafe { *rec.add(k) = [a, b, c, d] };
+        }
     }
     #[inline(always)]
     unsafe fn load_flags(p: *const bool) -> u8 {

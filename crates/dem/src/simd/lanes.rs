@@ -63,6 +63,10 @@ impl Real for f64 {
 pub(crate) trait Lanes: Real {
     /// Lanes per vector.
     const N: usize;
+    /// Whether the vector pair pass reads kinematics from records of four values with
+    /// [`Lanes::gather_pair`] rather than gathering each value (as
+    /// [`crate::simd::Kernel::uses_records`] says of the kernel).
+    const RECORDS: bool;
     /// One flag per lane.
     type Mask: Copy
         + BitAnd<Output = Self::Mask>
@@ -106,6 +110,19 @@ pub(crate) trait Lanes: Real {
     /// # Safety
     /// As [`Lanes::splat`], and every index is in bounds of `base`'s allocation.
     unsafe fn gather(base: *const f64, idx: Self::Idx) -> Self;
+    /// From records of four values, lane k's `rec[idx_k][2h]` and `rec[idx_k][2h + 1]` (h =
+    /// `half`, 0 or 1), as two vectors: two of a disc's values in one load where the
+    /// instruction set has no fast gather.
+    ///
+    /// # Safety
+    /// As [`Lanes::splat`], every index is in bounds of `rec`'s allocation, 4 · index fits an
+    /// `i32`, and `half` ≤ 1.
+    unsafe fn gather_pair(rec: *const [f64; 4], half: usize, idx: Self::Idx) -> (Self, Self);
+    /// Lane k of `v` stored as the record `rec[k]` = [v[0]_k, v[1]_k, v[2]_k, v[3]_k].
+    ///
+    /// # Safety
+    /// As [`Lanes::splat`], and `rec` is valid for `N` records.
+    unsafe fn store_records(rec: *mut [f64; 4], v: [Self; 4]);
     /// The `N` flags at `p` (each byte 0 or 1, as `bool` is), as a mask.
     ///
     /// # Safety
@@ -145,6 +162,7 @@ pub(crate) trait Lanes: Real {
 
 impl Lanes for f64 {
     const N: usize = 1;
+    const RECORDS: bool = false;
     type Mask = bool;
     type Idx = i32;
 
@@ -180,6 +198,17 @@ impl Lanes for f64 {
     unsafe fn gather(base: *const f64, idx: i32) -> f64 {
         // SAFETY: the caller's contract.
         unsafe { *base.offset(idx as isize) }
+    }
+    #[inline(always)]
+    unsafe fn gather_pair(rec: *const [f64; 4], half: usize, idx: i32) -> (f64, f64) {
+        // SAFETY: the caller's contract.
+        let r = unsafe { &*rec.offset(idx as isize) };
+        (r[2 * half], r[2 * half + 1])
+    }
+    #[inline(always)]
+    unsafe fn store_records(rec: *mut [f64; 4], v: [f64; 4]) {
+        // SAFETY: the caller's contract.
+        unsafe { *rec = v }
     }
     #[inline(always)]
     unsafe fn load_flags(p: *const bool) -> bool {

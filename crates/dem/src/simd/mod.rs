@@ -122,6 +122,14 @@ impl Kernel {
         self.0
     }
 
+    /// Whether the vector pair pass reads the discs' kinematics from records of
+    /// [x, y, v_x, v_y] (written by the drift, see [`crate::pairs::fill_records`]) instead of
+    /// gathering from the per-disc arrays: where the instruction set has no fast gather (AVX2
+    /// on AMD Zen, NEON), one 16-byte load gives two of a disc's values.
+    pub fn uses_records(&self) -> bool {
+        matches!(self.0, Isa::Avx2 | Isa::Neon)
+    }
+
     /// The passes' name, for reports: `scalar`, `avx2`, `avx512` or `neon`.
     pub fn name(&self) -> &'static str {
         self.0.name()

@@ -102,6 +102,7 @@ impl F64x2 {
 
 impl Lanes for F64x2 {
     const N: usize = 2;
+    const RECORDS: bool = true;
     type Mask = M2;
     type Idx = [i32; 2];
 
@@ -140,6 +141,28 @@ impl Lanes for F64x2 {
         unsafe {
             let pair = [*base.offset(idx[0] as isize), *base.offset(idx[1] as isize)];
             F64x2(vld1q_f64(pair.as_ptr()))
+        }
+    }
+    #[inline(always)]
+    unsafe fn gather_pair(rec: *const [f64; 4], half: usize, idx: [i32; 2]) -> (F64x2, F64x2) {
+        // Each lane's two values in one load, then zipped.
+        // SAFETY: the caller's contract (NEON, indices in bounds, half ≤ 1).
+        unsafe {
+            let at =
+                |k: usize| vld1q_f64((rec.offset(idx[k] as isize) as *const f64).add(2 * half));
+            let (a, b) = (at(0), at(1));
+            (F64x2(vzip1q_f64(a, b)), F64x2(vzip2q_f64(a, b)))
+        }
+    }
+    #[inline(always)]
+    unsafe fn store_records(rec: *mut [f64; 4], [a, b, c, d]: [F64x2; 4]) {
+        // SAFETY: the caller's contract (NEON, two records writable).
+        unsafe {
+            let p = rec as *mut f64;
+            vst1q_f64(p, vzip1q_f64(a.0, b.0));
+            vst1q_f64(p.add(2), vzip1q_f64(c.0, d.0));
+            vst1q_f64(p.add(4), vzip2q_f64(a.0, b.0));
+            vst1q_f64(p.add(6), vzip2q_f64(c.0, d.0));
         }
     }
     #[inline(always)]

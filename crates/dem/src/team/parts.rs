@@ -85,6 +85,21 @@ impl<'a, T: Send> Parts for Strided<'a, T> {
     }
 }
 
+/// Arrays that may be absent: `None` has every index (its count does not limit a tuple's) and
+/// gives `None` for each.
+impl<P: Parts> Parts for Option<P> {
+    type Item = Option<P::Item>;
+
+    fn count(&self) -> usize {
+        self.as_ref().map_or(usize::MAX, P::count)
+    }
+
+    unsafe fn part(&self, i: usize) -> Option<P::Item> {
+        // SAFETY: the caller's promise is passed on.
+        self.as_ref().map(|p| unsafe { p.part(i) })
+    }
+}
+
 /// Each element of a mutable slice as a part of its own.
 pub struct Each<'a, T>(Strided<'a, T>);
 
