@@ -95,9 +95,6 @@ pub(super) unsafe fn run<L: Lanes>(
             let y = L::load(c.y.as_ptr().add(k)) + dt * vy;
             x.store(c.x.as_mut_ptr().add(k));
             y.store(c.y.as_mut_ptr().add(k));
-            if let Some(rec) = &mut c.rec {
-                L::store_records(rec.as_mut_ptr().add(k), [x, y, vx, vy]);
-            }
             let yr = L::load(c.yr.as_ptr().add(k));
             let dx = x - L::load(c.xr.as_ptr().add(k));
             let dy = y - yr;
@@ -111,6 +108,13 @@ pub(super) unsafe fn run<L: Lanes>(
             let e2 = ex * ex + ey * ey;
             let fz = L::load_flags(c.fz.as_ptr().add(k));
             let mb = L::load_flags(c.mb.as_ptr().add(k));
+            // A frozen disc has no list entry until the rebuild that unfreezes it, which
+            // rewrites its record: vectors of frozen discs (the free flight) skip the stores.
+            if let Some(rec) = &mut c.rec {
+                if L::bits(fz) != (1 << L::N) - 1 {
+                    L::store_records(rec.as_mut_ptr().add(k), [x, y, vx, vy]);
+                }
+            }
             let near = clearance.le(zero) | e2.ge(clearance * clearance);
             frontier |= L::bits(!fz & e2.gt(tol2) & near);
             // Without a branch per disc: frozen discs widen no box (±∞ instead of their
