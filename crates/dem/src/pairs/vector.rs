@@ -402,16 +402,7 @@ unsafe fn screen_vector<L: Lanes>(
 ) -> L {
     // SAFETY: the caller's contract.
     unsafe {
-        let ((xi, yi), (xj, yj)) = if L::RECORDS {
-            let rec = rec.as_ptr();
-            (L::gather_pair(rec, 0, ii), L::gather_pair(rec, 0, jj))
-        } else {
-            let (x, y) = (x.as_ptr(), y.as_ptr());
-            (
-                (L::gather(x, ii), L::gather(y, ii)),
-                (L::gather(x, jj), L::gather(y, jj)),
-            )
-        };
+        let ((xi, yi), (xj, yj)) = both_discs::<L>((x, y), (rec, 0), (ii, jj));
         let mut dx = xj - xi;
         if let Some(w) = g.period {
             // min_image: d − w above w/2, d + w below −w/2.
@@ -433,6 +424,34 @@ unsafe fn screen_vector<L: Lanes>(
         old.compress(touch, blk.c_xi.as_mut_ptr().add(at));
         *nt += L::bits(touch).count_ones() as usize;
         L::select(touch, old, L::splat(0.0))
+    }
+}
+
+/// Two of both discs' values for a vector of entries, (a, b) of the discs `ii` and of the
+/// partners `jj`: from half `half` of the records ([x, y] or [v_x, v_y]) where L reads them
+/// ([`Lanes::RECORDS`]), else from the arrays `a` and `b`. The same values either way.
+///
+/// # Safety
+/// The processor runs `L`'s instructions, and every index is below the length of `a`, `b` and
+/// (where L reads them) the records.
+#[inline(always)]
+unsafe fn both_discs<L: Lanes>(
+    (a, b): (&[f64], &[f64]),
+    (rec, half): (&[[f64; 4]], usize),
+    (ii, jj): (L::Idx, L::Idx),
+) -> ((L, L), (L, L)) {
+    // SAFETY: the caller's contract.
+    unsafe {
+        if L::RECORDS {
+            let rec = rec.as_ptr();
+            (L::gather_pair(rec, half, ii), L::gather_pair(rec, half, jj))
+        } else {
+            let (a, b) = (a.as_ptr(), b.as_ptr());
+            (
+                (L::gather(a, ii), L::gather(b, ii)),
+                (L::gather(a, jj), L::gather(b, jj)),
+            )
+        }
     }
 }
 
@@ -478,16 +497,7 @@ unsafe fn law_pass<L: Lanes>(
             let inv = one / r;
             let n = (dx * inv, dy * inv);
             let overlap = diameter - r;
-            let ((vxi, vyi), (vxj, vyj)) = if L::RECORDS {
-                let rec = rec.as_ptr();
-                (L::gather_pair(rec, 1, ii), L::gather_pair(rec, 1, jj))
-            } else {
-                let (vx, vy) = (vx.as_ptr(), vy.as_ptr());
-                (
-                    (L::gather(vx, ii), L::gather(vy, ii)),
-                    (L::gather(vx, jj), L::gather(vy, jj)),
-                )
-            };
+            let ((vxi, vyi), (vxj, vyj)) = both_discs::<L>((vx, vy), (rec, 1), (ii, jj));
             let w = (vxi - vxj, vyi - vyj);
             let spin = radius * (L::gather(omega.as_ptr(), ii) + L::gather(omega.as_ptr(), jj));
             let mut xi = L::load(blk.c_xi.as_ptr().add(v));
