@@ -256,6 +256,23 @@ impl Run {
         self.pipe.timers
     }
 
+    /// End the run at simulated time `t` [s] instead of the case's end (never before the step
+    /// it is at), e.g. to time a stretch of a run restored from a checkpoint. Changes no result
+    /// of the steps taken.
+    pub fn set_end_time(&mut self, t: f64) {
+        let dt = self.world.params().dt;
+        self.case.end_time = t;
+        self.total_steps = ((t / dt).round().max(1.0) as u64).max(self.world.step);
+        self.done = self.world.step >= self.total_steps;
+    }
+
+    /// Zero the pipeline's stage timers and work counters (its own; the world's rebuild
+    /// counters stay), so that they cover only what follows.
+    pub fn reset_meters(&mut self) {
+        self.pipe.timers = dem::StageTimers::default();
+        self.pipe.counters = dem::Counters::default();
+    }
+
     /// Total number of steps to the end time.
     pub fn total_steps(&self) -> u64 {
         self.total_steps

@@ -135,7 +135,7 @@ pub fn demo(out: &Path, threads: Option<usize>) -> Result<()> {
 
 /// `sandslug bench`.
 pub fn bench(
-    which: study::bench::BenchCase,
+    start: &study::bench::Start,
     (threads, kernel): Engine,
     steps: Option<u64>,
     sets: &[String],
@@ -143,7 +143,7 @@ pub fn bench(
 ) -> Result<()> {
     let kernel = pick_kernel(kernel)?;
     set_threads(threads)?;
-    study::bench::bench(which, kernel, steps, sets, write_data)
+    study::bench::bench(start, kernel, steps, sets, write_data)
 }
 
 /// `sandslug sweep`.

@@ -123,9 +123,14 @@ enum Command {
         /// or neon. Results are identical with any.
         #[arg(long, default_value = "auto")]
         kernel: String,
-        /// Steps (default: 20,000 for b1, 24,000 for dense, to t̄ = 4000 for paper-a).
+        /// Steps (default: 20,000 for b1, 24,000 for dense, to t̄ = 4000 for paper-a, 2,000
+        /// from a checkpoint).
         #[arg(long)]
         steps: Option<u64>,
+        /// Time the steps that follow a run's checkpoint (DIR/checkpoint.bin of `run`, with
+        /// its own case) instead of a built-in case: e.g. the late, compacted stage of a run.
+        #[arg(long, value_name = "CHECKPOINT", conflicts_with_all = ["case", "sets", "write_data"])]
+        from: Option<PathBuf>,
         /// Override a key of the case (repeatable), e.g. run.skin=0.8.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
@@ -277,7 +282,14 @@ fn main() -> ExitCode {
             steps,
             sets,
             write_data,
-        } => commands::bench(case.into(), (threads, &kernel), steps, &sets, write_data),
+            from,
+        } => {
+            let start = match from {
+                Some(path) => study::bench::Start::Checkpoint(path),
+                None => study::bench::Start::Case(case.into()),
+            };
+            commands::bench(&start, (threads, &kernel), steps, &sets, write_data)
+        }
         Command::Sweep {
             sweep,
             out,

@@ -260,3 +260,43 @@ fn a_time_step_ten_times_too_large_is_caught() {
     );
     assert!(!out.join("summary.json").exists());
 }
+
+#[test]
+fn bench_times_the_steps_after_a_checkpoint_and_leaves_it_alone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let case = write_case(tmp.path(), "c", "");
+    let part = tmp.path().join("part");
+    kill_after_checkpoint(&case, &part, "-KILL");
+    let ckpt = part.join("checkpoint.bin");
+    let before = std::fs::read(&ckpt).unwrap();
+    let o = bin()
+        .args(["bench", "--threads", "1", "--steps", "30", "--from"])
+        .arg(&ckpt)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    for key in [
+        "checkpoint ",
+        "30 steps from",
+        "steps        30",
+        " to ",
+        "stages",
+    ] {
+        assert!(text.contains(key), "missing {key:?} in\n{text}");
+    }
+    assert_eq!(
+        std::fs::read(&ckpt).unwrap(),
+        before,
+        "the bench wrote the checkpoint"
+    );
+    // Its case is the checkpoint's: overrides are refused, naming the option.
+    let bad = bin()
+        .args(["bench", "--set", "run.skin=0.5", "--from"])
+        .arg(&ckpt)
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("--set"), "{err}");
+}

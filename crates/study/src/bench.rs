@@ -9,12 +9,12 @@
 //! `--write-data` writes the identical initial state as a LAMMPS data file for
 //! `bench/lammps.sh`, which runs LAMMPS on it and prints the ratio.
 
-use crate::config::{parse_case, InputError};
+use crate::config::{initial_positions, parse_case, InputError, Loaded};
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use case::spec::{CaseFile, HeightFile, Sides};
 use case::{Case, Run};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The benchmark cases.
@@ -101,32 +101,58 @@ pub fn bench_case(which: BenchCase, steps: Option<u64>, sets: &[String]) -> Resu
     Ok(c)
 }
 
+/// Where a benchmark starts.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Start {
+    /// A built-in case, from its initial state.
+    Case(BenchCase),
+    /// A run's `checkpoint.bin`, with its case: times the stage of the run it was taken at
+    /// (e.g. paper-a's compacted bed late in the run).
+    Checkpoint(PathBuf),
+}
+
+/// Steps timed from a checkpoint when `--steps` is not given.
+pub const CHECKPOINT_STEPS: u64 = 2000;
+
 /// `sandslug bench`.
 pub fn bench(
-    which: BenchCase,
+    start: &Start,
     kernel: dem::Kernel,
     steps: Option<u64>,
     sets: &[String],
     write_data: Option<PathBuf>,
 ) -> Result<()> {
-    let c = bench_case(which, steps, sets)?;
-    let t0 = Instant::now();
-    let pos = case::setup::generate_positions(&c).map_err(InputError::Case)?;
-    let t_gen = t0.elapsed().as_secs_f64();
-    let dt = case::setup::time_step(&c).map_err(InputError::Case)?;
-    if let Some(path) = write_data {
-        let d = c.diameter;
-        let top = pos.iter().fold(0.0f64, |a, p| a.max(p[1])) + 5.0 * d;
-        let text = case::write_lammps_data(&pos, d, c.density, [0.0, c.width], [-2.0 * d, top]);
-        write_atomic(&path, text.as_bytes())?;
-        println!(
-            "wrote the initial state to {} (dt = {dt:.15e} s)",
-            path.display()
-        );
-    }
     let mut pipe = dem::Pipeline::with_clock(clock);
     pipe.kernel = kernel;
-    let mut run = Run::with_pipeline(c, &pos, pipe).map_err(InputError::Case)?;
+    let t0 = Instant::now();
+    let (mut run, title) = match start {
+        Start::Case(which) => {
+            let run = from_case(*which, steps, sets, write_data, pipe)?;
+            let title = format!("case {}: {}", which.name(), which.describe());
+            (run, title)
+        }
+        Start::Checkpoint(path) => {
+            if !sets.is_empty() || write_data.is_some() {
+                return Err(InputError::Resume {
+                    message: "--set and --write-data do not apply to a bench from a checkpoint (its case is the one it was taken with); leave them out".into(),
+                }
+                .into());
+            }
+            from_checkpoint(path, steps.unwrap_or(CHECKPOINT_STEPS), pipe)?
+        }
+    };
+    let t_gen = t0.elapsed().as_secs_f64();
+    let dt = run.world.params().dt;
+    let nb = &run.world.neighbors;
+    let at = Baseline {
+        step: run.world.step,
+        t_bar: run.world.time / run.case.t_bar_unit(),
+        builds: (nb.builds, nb.partial_builds, nb.rebuilt_rows),
+    };
+    if at.step > 0 {
+        // The set-up's force evaluation on the generated state is no part of what is timed.
+        run.reset_meters();
+    }
     let t1 = Instant::now();
     let unit = run.case.diameter / run.case.v0;
     let report_every = 60.0;
@@ -146,21 +172,103 @@ pub fn bench(
             next_report += report_every;
         }
     }
+    let which = match start {
+        Start::Case(w) => Some(*w),
+        Start::Checkpoint(_) => None,
+    };
+    report(&run, &title, which, (t_gen, t1), &at, (sets, dt))
+}
+
+/// Where the timed steps began: the step, t̄ and the world's rebuild counters (builds,
+/// partial builds, rows rebuilt).
+struct Baseline {
+    step: u64,
+    t_bar: f64,
+    builds: (u64, u64, u64),
+}
+
+/// The run of a built-in case from its initial state (written as LAMMPS data too when asked).
+fn from_case(
+    which: BenchCase,
+    steps: Option<u64>,
+    sets: &[String],
+    write_data: Option<PathBuf>,
+    pipe: dem::Pipeline,
+) -> Result<Run> {
+    let c = bench_case(which, steps, sets)?;
+    let pos = case::setup::generate_positions(&c).map_err(InputError::Case)?;
+    let dt = case::setup::time_step(&c).map_err(InputError::Case)?;
+    if let Some(path) = write_data {
+        let d = c.diameter;
+        let top = pos.iter().fold(0.0f64, |a, p| a.max(p[1])) + 5.0 * d;
+        let text = case::write_lammps_data(&pos, d, c.density, [0.0, c.width], [-2.0 * d, top]);
+        write_atomic(&path, text.as_bytes())?;
+        println!(
+            "wrote the initial state to {} (dt = {dt:.15e} s)",
+            path.display()
+        );
+    }
+    Ok(Run::with_pipeline(c, &pos, pipe).map_err(InputError::Case)?)
+}
+
+/// The run a checkpoint holds, set to end `steps` steps on (or at its own end, if sooner), and
+/// the title of the bench.
+fn from_checkpoint(path: &Path, steps: u64, pipe: dem::Pipeline) -> Result<(Run, String)> {
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| InputError::Initial {
+        path: shown.clone(),
+        message: format!("cannot read the checkpoint: {e}"),
+    })?;
+    let parsed = case::checkpoint::parse(&bytes).map_err(InputError::Case)?;
+    let file = parse_case(parsed.case_toml, &shown, &[])?;
+    let c = file.validate().map_err(InputError::Case)?;
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let loaded = Loaded {
+        case: c.clone(),
+        base,
+    };
+    let pos = initial_positions(&loaded)?;
+    let mut run = Run::with_pipeline(c, &pos, pipe).map_err(InputError::Case)?;
+    run.restore(&parsed).map_err(InputError::Case)?;
+    let dt = run.world.params().dt;
+    let end = ((run.world.step + steps) as f64 * dt).min(run.case.end_time);
+    let t_bar = run.world.time / run.case.t_bar_unit();
+    run.set_end_time(end);
+    let title = format!(
+        "checkpoint {shown}: {} steps from t̄ = {t_bar:.1}",
+        run.total_steps().saturating_sub(run.world.step)
+    );
+    Ok((run, title))
+}
+
+/// The bench's table: `title`, then the counters, stage timers and memory of `run`, stepped
+/// from `step0` (t̄0) since `t1`.
+fn report(
+    run: &Run,
+    title: &str,
+    which: Option<BenchCase>,
+    (t_gen, t1): (f64, Instant),
+    at: &Baseline,
+    (sets, dt): (&[String], f64),
+) -> Result<()> {
     let secs = t1.elapsed().as_secs_f64();
     let n = run.world.len();
-    let steps = run.world.step;
-    println!("case {}: {}", which.name(), which.describe());
+    let steps = run.world.step - at.step;
+    println!("{title}");
     if !sets.is_empty() {
         println!("overrides    {}", sets.join(", "));
     }
     println!("threads      {}", rayon::current_num_threads());
     println!("discs        {n}");
     println!("steps        {steps}");
-    println!(
-        "t_bar        {:.1}",
-        steps as f64 * dt * run.case.v0 / run.case.diameter
-    );
-    println!("generate     {t_gen:.3} s");
+    let t_bar = run.world.step as f64 * dt * run.case.v0 / run.case.diameter;
+    if at.step == 0 {
+        println!("t_bar        {t_bar:.1}");
+        println!("generate     {t_gen:.3} s");
+    } else {
+        println!("t_bar        {:.1} to {t_bar:.1}", at.t_bar);
+        println!("restore      {t_gen:.3} s");
+    }
     println!("seconds      {secs:.3}");
     println!("p-steps/s    {:.4e}", n as f64 * steps as f64 / secs);
     println!(
@@ -168,11 +276,14 @@ pub fn bench(
         secs * 1e9 / (n as f64 * steps as f64).max(1.0)
     );
     let nb = &run.world.neighbors;
+    let (builds, partial, rows) = (
+        nb.builds - at.builds.0,
+        nb.partial_builds - at.builds.1,
+        nb.rebuilt_rows - at.builds.2,
+    );
     println!(
-        "rebuilds     {} ({} partial; {:.0} discs' rows rebuilt per rebuild, mean)",
-        nb.builds,
-        nb.partial_builds,
-        nb.rebuilt_rows as f64 / nb.builds.max(1) as f64
+        "rebuilds     {builds} ({partial} partial; {:.0} discs' rows rebuilt per rebuild, mean)",
+        rows as f64 / builds.max(1) as f64
     );
     let nb = &run.world.neighbors;
     println!(
@@ -220,7 +331,7 @@ pub fn bench(
             kb as f64 * 1024.0 / n as f64
         );
     }
-    if which == BenchCase::PaperA {
+    if which == Some(BenchCase::PaperA) {
         if let Some(p) = run.summary(secs).p_bar_ss {
             println!("p_ss         {p:.4} (normalised steady pressure, this run)");
         }
