@@ -47,6 +47,7 @@ fn main() {
     let n = w.len();
     let mut stats = Vec::new();
     let mut records = Vec::new();
+    let mut sums = Vec::new();
     let period = w.walls.lateral.period();
     pool.install(|| dem::on_pool(|| {
         // The pool's other threads join the team as they start.
@@ -79,7 +80,7 @@ fn main() {
                     params.dt,
                     &cuts,
                     &mut stats,
-                    &records,
+                    (&records, &mut sums),
                 );
             }
             let ns = t.elapsed().as_secs_f64() / (reps * entries) as f64 * 1e9;
