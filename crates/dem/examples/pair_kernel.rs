@@ -47,7 +47,6 @@ fn main() {
     let n = w.len();
     let mut stats = Vec::new();
     let mut records = Vec::new();
-    let mut sums = Vec::new();
     let period = w.walls.lateral.period();
     pool.install(|| dem::on_pool(|| {
         // The pool's other threads join the team as they start.
@@ -80,7 +79,7 @@ fn main() {
                     params.dt,
                     &cuts,
                     &mut stats,
-                    (&records, &mut sums),
+                    &records,
                 );
             }
             let ns = t.elapsed().as_secs_f64() / (reps * entries) as f64 * 1e9;

@@ -5,7 +5,7 @@ use crate::boundary::{PlaneChunk, PlaneFound, WallsForce};
 use crate::error::DemError;
 use crate::integrate;
 use crate::neighbor::CHUNK;
-use crate::pairs::{chunk_costs, copy_sums, fill_records, pair_forces, PairStat, PairSum};
+use crate::pairs::{chunk_costs, fill_records, pair_forces, PairStat};
 use crate::particles::{Columns, Particles};
 use crate::simd::Kernel;
 use crate::team::{self, chunked, Cuts};
@@ -18,9 +18,6 @@ pub struct Pipeline {
     /// Each active disc's [x, y, v_x, v_y] as the pair pass reads them, where the kernel does
     /// ([`Kernel::uses_records`]): written by the drift, and again after a rebuild.
     records: Vec<[f64; 4]>,
-    /// Each active disc's sum over its pair contacts, from the pair pass to the plane pass
-    /// (which copies it into the disc's force and torque and adds the planes').
-    sums: Vec<PairSum>,
     /// Each thread's run of chunks in the step's loops (set at each force evaluation).
     cuts: Cuts,
     /// The passes of the pair forces and the drift (default [`Kernel::best`]; the same bits
@@ -360,7 +357,7 @@ impl Pipeline {
             w.params.dt,
             &self.cuts,
             &mut self.pair_stats,
-            (&self.records, &mut self.sums),
+            &self.records,
         );
         self.counters.colour_steps += colours as u64;
     }
@@ -390,7 +387,6 @@ impl Pipeline {
             ..
         } = p.columns(cover);
         let (x, y) = (&*x, &*y);
-        let sums = &self.sums[..active.min(self.sums.len())];
         let parts = (
             chunked!(CHUNK; vx, vy, omega),
             chunked!(CHUNK; fx, fy, tq),
@@ -405,13 +401,6 @@ impl Pipeline {
             |found, c, ((vx, vy, om), (fx, fy, tq), wall_xi, untouched, (pt, pl, pr))| {
                 let lo = c * CHUNK;
                 let r = lo..lo + vx.len();
-                // The pair sums of the chunk's active discs (the others have no pair entries
-                // and keep their zero forces), then the planes' forces added to them.
-                let k = sums.len().saturating_sub(lo).min(vx.len());
-                copy_sums(
-                    &sums[lo.min(sums.len())..],
-                    (&mut fx[..k], &mut fy[..k], &mut tq[..k]),
-                );
                 let mut ch = PlaneChunk {
                     x: &x[r.clone()],
                     y: &y[r],

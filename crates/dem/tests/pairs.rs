@@ -169,7 +169,6 @@ fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
     let period = w.walls.lateral.period();
     let n = w.len();
     let mut records = Vec::new();
-    let mut sums = Vec::new();
     for k in [Kernel::scalar(), kernel] {
         let (particles, neighbors, params) = w.split_mut();
         let cuts = dem::Cuts::default();
@@ -185,7 +184,7 @@ fn pass_stats(mut w: World, kernel: Kernel) -> Vec<(f64, (u32, u32), u64)> {
             params.dt,
             &cuts,
             &mut stats,
-            (&records, &mut sums),
+            &records,
         );
     }
     stats

@@ -28,15 +28,6 @@ use crate::particles::{Columns, Particles};
 use crate::simd::{Isa, Kernel};
 use crate::team::{self, Cuts, Parts, Strided};
 
-/// A disc's sum over its pair contacts: F_x, F_y [N], τ [N·m] and a fourth value that stays
-/// +0, aligned to 32 bytes so that one vector register holds it and none straddles a cache line.
-/// The pair pass adds into these (one vector add per contact where the processor has them)
-/// rather than into the three force arrays; the plane pass copies them there
-/// ([`copy_sums`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(32))]
-pub struct PairSum(pub [f64; 4]);
-
 /// Per-chunk outcome of the pair pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PairStat {
@@ -48,12 +39,12 @@ pub struct PairStat {
     pub contacts: u64,
 }
 
-/// Overwrite `sums` (resized to `n`) with each of discs `0..n`'s sum over its pair contacts
-/// (discs from `n` on, a deferred tail, have no entries); the particles' forces are left to
-/// [`copy_sums`]. `stats` receives one entry per chunk (resized as needed; no allocation once
-/// warm). Returns the number of colours (parallel passes) used. `kernel` picks the pass over
-/// each chunk's rows (the same bits either way). `records` holds discs `0..n`'s
-/// [x, y, v_x, v_y] where the kernel reads them ([`fill_records`]; otherwise it is not read).
+/// Overwrite the force and torque of discs `0..n` with the sum of their pair contacts (discs
+/// from `n` on, a deferred tail, have no entries and keep their zero forces).
+/// `stats` receives one entry per chunk (resized as needed; no allocation once warm). Returns
+/// the number of colours (parallel passes) used. `kernel` picks the pass over each chunk's
+/// rows (the same bits either way). `records` holds discs `0..n`'s [x, y, v_x, v_y] where the
+/// kernel reads them ([`fill_records`]; otherwise it is not read).
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces(
     kernel: Kernel,
@@ -66,10 +57,9 @@ pub fn pair_forces(
     dt: f64,
     cuts: &Cuts,
     stats: &mut Vec<PairStat>,
-    (records, sums): (&[[f64; 4]], &mut Vec<PairSum>),
+    records: &[[f64; 4]],
 ) -> usize {
     let n = n.min(p.n_local);
-    sums.resize(n, PairSum::default());
     let nchunks = n.div_ceil(CHUNK).min(lists.len());
     // Kept from the previous pass: each chunk's touching count weighs its cost (`chunk_costs`).
     stats.resize(nchunks, PairStat::default());
@@ -84,6 +74,9 @@ pub fn pair_forces(
         vx,
         vy,
         omega,
+        fx,
+        fy,
+        tq,
         untouched,
         ..
     } = p.columns(n);
@@ -120,21 +113,25 @@ pub fn pair_forces(
         let parts = (
             Strided::new(&mut lists[..nchunks], from, stride, unit),
             Strided::new(&mut stats[..nchunks], from, stride, unit),
-            Strided::new(&mut sums[..], lo, span, span),
+            Strided::new(&mut *fx, lo, span, span),
+            Strided::new(&mut *fy, lo, span, span),
+            Strided::new(&mut *tq, lo, span, span),
             Strided::new(&mut *untouched, lo, span, span),
         );
         debug_assert_eq!(parts.count(), ngroups);
-        team::run_homed(parts, homes, |g, (lists, stats, sums, untouched)| {
+        team::run_homed(parts, homes, |g, (lists, stats, fx, fy, tq, untouched)| {
             let gbase = lo + g * span;
             if colour == 0 {
                 // No unit has written to this group yet, and none of a later colour will
                 // before this unit's turn: clear it.
-                sums.fill(PairSum::default());
+                fx.fill(0.0);
+                fy.fill(0.0);
+                tq.fill(0.0);
             }
             for (u, (list, stat)) in lists.iter_mut().zip(stats.iter_mut()).enumerate() {
                 let base = gbase + u * CHUNK;
                 let kin = (x, y, vx, vy, omega, rec);
-                let shares = (&mut sums[..], &mut untouched[..]);
+                let shares = (&mut fx[..], &mut fy[..], &mut tq[..], &mut untouched[..]);
                 let geo = (diameter, period, dt);
                 let args = (list, base, gbase, n, kin, shares, model, geo);
                 *stat = chunk_pass_with(kernel, args);
@@ -177,18 +174,6 @@ pub fn fill_records(
             }
         },
     );
-}
-
-/// F_x, F_y and τ of a run of discs set to their pair sums (`sums` at least as long as the
-/// force slices).
-pub fn copy_sums(sums: &[PairSum], (fx, fy, tq): (&mut [f64], &mut [f64], &mut [f64])) {
-    let len = fx.len();
-    let (fy, tq) = (&mut fy[..len], &mut tq[..len]);
-    for (k, s) in sums[..len].iter().enumerate() {
-        fx[k] = s.0[0];
-        fy[k] = s.0[1];
-        tq[k] = s.0[2];
-    }
 }
 
 /// An estimate of what each of the first `nchunks` chunks costs per step [ns]: the two
@@ -283,8 +268,8 @@ type Kinematics<'a> = (
     &'a [f64],
     &'a [[f64; 4]],
 );
-/// A group's slices of the pair sums and the untouched flags.
-type Shares<'a> = (&'a mut [PairSum], &'a mut [bool]);
+/// A group's slices of F_x, F_y, τ and the untouched flags.
+type Shares<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64], &'a mut [bool]);
 
 /// The pair pass over one chunk's rows: discs `base..base + CHUNK` (below `n`), whose partners'
 /// shares go to the group's slices, which start at disc `gbase`.
@@ -296,7 +281,7 @@ fn chunk_pass(
     gbase: usize,
     n: usize,
     (x, y, vx, vy, omega, _): Kinematics,
-    (sums, untouched): Shares,
+    (fx, fy, tq, untouched): Shares,
     model: &ContactModel,
     (diameter, period, dt): (f64, Option<f64>, f64),
 ) -> PairStat {
@@ -310,7 +295,8 @@ fn chunk_pass(
     // and likewise for the four slices the partner's share goes to.
     let np = x.len();
     let (y, vx, vy, omega) = (&y[..np], &vx[..np], &vy[..np], &omega[..np]);
-    let untouched = &mut untouched[..sums.len()];
+    let len = fx.len();
+    let (fy, tq, untouched) = (&mut fy[..len], &mut tq[..len], &mut untouched[..len]);
     for k in 0..CHUNK.min(n - base) {
         let i = base + k;
         let kl = i - gbase;
@@ -348,10 +334,9 @@ fn chunk_pass(
             t += radius * ft;
             // j > i lies in this group (the reach), so below gbase + span.
             let jl = j - gbase;
-            let s = &mut sums[jl].0;
-            s[0] -= fc.x;
-            s[1] -= fc.y;
-            s[2] += radius * ft;
+            fx[jl] -= fc.x;
+            fy[jl] -= fc.y;
+            tq[jl] += radius * ft;
             untouched[jl] = false;
             st.contacts += 1;
             touching = true;
@@ -360,10 +345,9 @@ fn chunk_pass(
                 st.at = (i as u32, j as u32);
             }
         }
-        let s = &mut sums[kl].0;
-        s[0] += f.x;
-        s[1] += f.y;
-        s[2] += t;
+        fx[kl] += f.x;
+        fy[kl] += f.y;
+        tq[kl] += t;
         if touching {
             untouched[kl] = false;
         }

@@ -22,7 +22,7 @@
 //! sums: the results do not depend on which pass ran, nor on the machine (`tests/pairs.rs`
 //! compares every kernel the machine runs with the scalar pass over whole runs).
 
-use super::{Kinematics, PairStat, PairSum, Shares};
+use super::{Kinematics, PairStat, Shares};
 use crate::contact::{law, Coeffs, ContactModel};
 use crate::neighbor::{ListChunk, CHUNK};
 use crate::simd::{Lanes, Real};
@@ -70,8 +70,10 @@ struct Block {
     contacts: usize,
     max_overlap: f64,
     /// Each of the chunk's rows: its sums over its touching entries so far (F_x, F_y [N],
-    /// τ [N·m], +0) and whether it has one; cleared as a chunk's pass begins.
-    sums: [PairSum; CHUNK],
+    /// τ [N·m]) and whether it has one; cleared as a chunk's pass begins.
+    sum_x: [f64; CHUNK],
+    sum_y: [f64; CHUNK],
+    sum_t: [f64; CHUNK],
     has: [bool; CHUNK],
 }
 
@@ -97,7 +99,9 @@ impl Block {
             overlap: [0.0; BLK],
             contacts: 0,
             max_overlap: 0.0,
-            sums: [PairSum::default(); CHUNK],
+            sum_x: [0.0; CHUNK],
+            sum_y: [0.0; CHUNK],
+            sum_t: [0.0; CHUNK],
             has: [false; CHUNK],
         }
     }
@@ -116,7 +120,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     gbase: usize,
     n: usize,
     (x, y, vx, vy, omega, rec): Kinematics,
-    (sums, untouched): Shares,
+    (fx, fy, tq, untouched): Shares,
     model: &ContactModel,
     (diameter, period, dt): (f64, Option<f64>, f64),
 ) -> PairStat {
@@ -135,7 +139,8 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
     let (y, vx, vy, omega) = (&y[..np], &vx[..np], &vy[..np], &omega[..np]);
     // Records are read only where L uses them, and then must cover every disc.
     let rec = if L::RECORDS { &rec[..np] } else { &rec[..0] };
-    let untouched = &mut untouched[..sums.len()];
+    let len = fx.len();
+    let (fy, tq, untouched) = (&mut fy[..len], &mut tq[..len], &mut untouched[..len]);
     let rows = CHUNK.min(n - base);
     let (start, end) = (list.start[0] as usize, list.start[rows] as usize);
     // The gathers below read x[base + row] and x[j] for every entry's row and partner j: check
@@ -169,7 +174,7 @@ pub(super) unsafe fn chunk_pass<L: Lanes>(
                 (base, gbase, rows),
                 (start, end),
                 (x, y, vx, vy, omega, rec),
-                (sums, untouched),
+                (fx, fy, tq, untouched),
                 model,
                 &g,
                 &mut st,
@@ -193,7 +198,7 @@ unsafe fn blocks<L: Lanes>(
     (base, gbase, rows): (usize, usize, usize),
     (start, end): (usize, usize),
     (x, y, vx, vy, omega, rec): Kinematics,
-    (sums, untouched): Shares,
+    (fx, fy, tq, untouched): Shares,
     model: &ContactModel,
     g: &Geometry,
     st: &mut PairStat,
@@ -204,7 +209,9 @@ unsafe fn blocks<L: Lanes>(
     // share of a chunk's own disc receives nothing after the disc's own row (partners have
     // higher indices, and no other chunk writes it during this chunk's pass). The scalar pass
     // also adds a row with no touching entry, +0, which changes no share (none is −0).
-    blk.sums[..rows].fill(PairSum::default());
+    blk.sum_x[..rows].fill(0.0);
+    blk.sum_y[..rows].fill(0.0);
+    blk.sum_t[..rows].fill(0.0);
     blk.has[..rows].fill(false);
     let mut lo = start;
     while lo < end {
@@ -233,37 +240,38 @@ unsafe fn blocks<L: Lanes>(
             blk,
             &mut list.xi[lo..hi],
             (base, gbase),
-            (&mut *sums, &mut *untouched),
+            (fx, fy, tq, untouched),
         );
         lo = hi;
     }
     // Each row's sums added to its share.
     let b = &mut *blk;
     let own = base - gbase..base - gbase + rows;
-    let rows_sums = b.sums[..rows].iter().zip(&b.has[..rows]);
-    for ((s, has), (share, u)) in
-        rows_sums.zip(sums[own.clone()].iter_mut().zip(&mut untouched[own]))
-    {
-        *share = add(*share, s.0);
+    let sums = b.sum_x[..rows]
+        .iter_mut()
+        .zip(&mut b.sum_y[..rows])
+        .zip(&mut b.sum_t[..rows])
+        .zip(&mut b.has[..rows]);
+    let shares = fx[own.clone()]
+        .iter_mut()
+        .zip(&mut fy[own.clone()])
+        .zip(&mut tq[own.clone()])
+        .zip(&mut untouched[own]);
+    for ((((sx, sy), st), has), (((fx, fy), tq), u)) in sums.zip(shares) {
+        *fx += *sx;
+        *fy += *sy;
+        *tq += *st;
         *u &= !*has;
     }
-}
-
-/// `a + b` lane by lane (one vector add where the processor has 4-lane vectors).
-#[inline(always)]
-fn add(a: PairSum, b: [f64; 4]) -> PairSum {
-    let a = a.0;
-    PairSum([a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]])
 }
 
 /// The scalar walk over a block's touching entries (see the module docs): each new ξ put back
 /// at its entry of `xi` (the block's part of the list), each force added to its row's sums
 /// and taken from its partner's share, in entry order. No branch on the entries: a row's sums
-/// live in the block, indexed by the row. Each sum is one [`PairSum`], so one vector add
-/// updates it: the partner's gets [−F_x, −F_y, R·F_t, +0], and x + (−y) is x − y, bit for bit.
+/// live in the block, indexed by the row.
 #[inline(always)]
 fn walk(blk: &mut Block, xi: &mut [f64], (base, gbase): (usize, usize), shares: Shares) {
-    let (sums, untouched) = shares;
+    let (fx, fy, tq, untouched) = shares;
     let touching = blk.contacts;
     let Block {
         at,
@@ -273,7 +281,9 @@ fn walk(blk: &mut Block, xi: &mut [f64], (base, gbase): (usize, usize), shares: 
         fx: bfx,
         fy: bfy,
         rft: brft,
-        sums: rows,
+        sum_x,
+        sum_y,
+        sum_t,
         has,
         ..
     } = blk;
@@ -293,10 +303,14 @@ fn walk(blk: &mut Block, xi: &mut [f64], (base, gbase): (usize, usize), shares: 
         // i − base < rows ≤ CHUNK (checked by `chunk_pass`); the mask only spares the bounds
         // check.
         let r = (i as usize - base) & (CHUNK - 1);
-        rows[r] = add(rows[r], [fcx, fcy, rft, 0.0]);
+        sum_x[r] += fcx;
+        sum_y[r] += fcy;
+        sum_t[r] += rft;
         has[r] = true;
         let jl = j as usize - gbase;
-        sums[jl] = add(sums[jl], [-fcx, -fcy, rft, 0.0]);
+        fx[jl] -= fcx;
+        fy[jl] -= fcy;
+        tq[jl] += rft;
         untouched[jl] = false;
     }
 }
