@@ -306,12 +306,17 @@ impl Run {
     fn advance_here(&mut self, max_steps: u64) -> Result<bool, CaseError> {
         let mut k = 0;
         while k < max_steps && !self.done {
-            self.pipe.step(&mut self.world)?;
-            self.step_structure()?;
+            // The second half kick is given by the next step's drift, or by `sync` where the
+            // world is read in between (the same bits).
+            self.pipe.step_leaving_kick(&mut self.world)?;
+            if let Err(e) = self.step_structure() {
+                self.world.sync();
+                return Err(e);
+            }
             k += 1;
             let s = self.world.step;
             if s.is_multiple_of(self.steps_per_output) || s == self.total_steps {
-                self.world.sync_tail();
+                self.world.sync();
                 let interval = (s - self.rows.last().map_or(0, |_| self.last_row_step())) as f64
                     * self.world.params().dt;
                 self.record_row(interval);
@@ -328,7 +333,7 @@ impl Run {
             }
         }
         // Callers read the world between calls (frames, checkpoints, summaries).
-        self.world.sync_tail();
+        self.world.sync();
         Ok(self.done)
     }
 
@@ -441,7 +446,7 @@ impl Run {
         while self.next_profile < self.case.profile_times.len()
             && self.world.time + half >= self.case.profile_times[self.next_profile]
         {
-            self.world.sync_tail();
+            self.world.sync();
             let t_bar = self.world.time / self.case.t_bar_unit();
             self.profiles
                 .push(strip_profile(&mut self.world, self.case.v0, t_bar));
@@ -454,7 +459,7 @@ impl Run {
         while self.next_snapshot < self.case.snapshot_times.len()
             && self.world.time + half >= self.case.snapshot_times[self.next_snapshot]
         {
-            self.world.sync_tail();
+            self.world.sync();
             // Several requested times inside one step give one snapshot.
             if self
                 .snapshots

@@ -19,11 +19,12 @@ fn bad(msg: impl Into<String>) -> DemError {
 
 /// Append the world's dynamic state to `out`.
 pub fn encode_state(w: &World, out: &mut Writer) {
-    // A lagging tail is stored with its positions brought up to date (exact at any time).
+    // A lagging tail is stored with its positions brought up to date, and a pending half kick
+    // given (both exact at any time).
     let synced;
-    let w = if w.tail_lag() > 0 {
+    let w = if w.tail_lag() > 0 || w.kick_pending() {
         let mut c = w.clone();
-        c.sync_tail();
+        c.sync();
         synced = c;
         &synced
     } else {
@@ -313,6 +314,7 @@ pub fn decode_state(w: &mut World, r: &mut Reader) -> Result<(), DemError> {
     // The tail is a function of the stored state (tail.rs), so it is found again.
     w.book.tail = w.particles.n_local;
     w.book.tail_lag = 0;
+    w.book.kick_pending = false;
     w.settle_tail(w.particles.n_local, false);
     Ok(())
 }

@@ -118,7 +118,8 @@ pub struct StepOutputs {
     pub peak_overlap: f64,
 }
 
-/// The lists' bookkeeping between rebuilds: the free flight and the deferred tail.
+/// The bookkeeping between rebuilds and steps: the free flight, the deferred tail and a pending
+/// half kick.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct ListBook {
     /// Displacement of the free flight since the last rebuild [m].
@@ -129,6 +130,8 @@ pub(crate) struct ListBook {
     pub(crate) tail: usize,
     /// Steps the tail has missed.
     pub(crate) tail_lag: u64,
+    /// The last step's second half kick is still to be given (`pending_kick.rs`).
+    pub(crate) kick_pending: bool,
 }
 
 /// The whole simulation: its parameters, its state (the discs, the boundaries, the contact
@@ -250,6 +253,7 @@ impl World {
                 frozen_above: f64::INFINITY,
                 tail: spec.positions.len(),
                 tail_lag: 0,
+                kick_pending: false,
             },
             particles: Particles::default(),
         };
@@ -265,27 +269,27 @@ impl World {
     /// The discs, every position current: the deferred tail (`tail.rs`) is brought up to date
     /// first (exact; nothing to do when it is).
     pub fn particles(&mut self) -> &Particles {
-        self.sync_tail();
+        self.sync();
         &self.particles
     }
 
     /// The discs for changing them (positions current, as [`World::particles`]).
     pub fn particles_mut(&mut self) -> &mut Particles {
-        self.sync_tail();
+        self.sync();
         &mut self.particles
     }
 
     /// The discs (positions current), the neighbour list and the parameters, borrowed apart: for
     /// driving the engine's passes one at a time (tests, the kernels' benchmarks).
     pub fn split_mut(&mut self) -> (&mut Particles, &mut NeighborList, &Params) {
-        self.sync_tail();
+        self.sync();
         (&mut self.particles, &mut self.neighbors, &self.params)
     }
 
     /// The discs through a shared reference: `None` while the deferred tail's positions lag
-    /// (take [`World::particles`] or call [`World::sync_tail`] first).
+    /// or a half kick is pending (take [`World::particles`] or call [`World::sync`] first).
     pub fn synced_particles(&self) -> Option<&Particles> {
-        (self.book.tail_lag == 0).then_some(&self.particles)
+        (self.book.tail_lag == 0 && !self.book.kick_pending).then_some(&self.particles)
     }
 
     /// Number of owned discs.
@@ -300,18 +304,30 @@ impl World {
 
     /// Translational kinetic energy of the discs [J], summed over fixed chunks in order.
     pub fn kinetic_energy(&self) -> f64 {
+        debug_assert!(
+            !self.book.kick_pending,
+            "velocities read with a half kick pending"
+        );
         let p = &self.particles;
         0.5 * self.params.mass * chunked_sum(p.n_local, |i| p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i])
     }
 
     /// Rotational kinetic energy of the discs [J].
     pub fn rotational_energy(&self) -> f64 {
+        debug_assert!(
+            !self.book.kick_pending,
+            "velocities read with a half kick pending"
+        );
         let p = &self.particles;
         0.5 * self.params.inertia * chunked_sum(p.n_local, |i| p.omega[i] * p.omega[i])
     }
 
     /// Linear momentum of the discs [kg·m/s].
     pub fn momentum(&self) -> Vec2 {
+        debug_assert!(
+            !self.book.kick_pending,
+            "velocities read with a half kick pending"
+        );
         let p = &self.particles;
         Vec2::new(
             self.params.mass * chunked_sum(p.n_local, |i| p.vx[i]),
@@ -321,12 +337,20 @@ impl World {
 
     /// x2 momentum of the discs moving towards the target (v2 < 0) [kg·m/s] (≤ 0).
     pub fn momentum_towards_target(&self) -> f64 {
+        debug_assert!(
+            !self.book.kick_pending,
+            "velocities read with a half kick pending"
+        );
         let p = &self.particles;
         self.params.mass * chunked_sum(p.n_local, |i| p.vy[i].min(0.0))
     }
 
     /// Angular momentum about the origin, orbital plus spin [kg·m²/s].
     pub fn angular_momentum(&self) -> f64 {
+        debug_assert!(
+            !self.book.kick_pending,
+            "velocities read with a half kick pending"
+        );
         let p = &self.particles;
         let orbital =
             self.params.mass * chunked_sum(p.n_local, |i| p.x[i] * p.vy[i] - p.y[i] * p.vx[i]);

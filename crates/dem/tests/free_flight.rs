@@ -1,5 +1,6 @@
 //! The free-flight shortcut (undisturbed discs frozen out of the neighbour search) gives the
-//! plain path's trajectory to round-off.
+//! plain path's trajectory to round-off; the deferred tail and a half kick left pending give
+//! its bits.
 
 mod common;
 use common::*;
@@ -272,6 +273,60 @@ fn a_checkpoint_taken_while_the_tail_lags_restores_exactly() {
     resumed.sync_tail();
     same_discs(&full, &resumed);
     assert_eq!(full.impulses, resumed.impulses);
+}
+
+#[test]
+fn a_half_kick_left_pending_gives_the_plain_steps_bits() {
+    // Every step of `b` leaves its second half kick to the next step's drift; `b` is synced at
+    // irregular steps (as a run's outputs do) and once restored from a checkpoint taken with
+    // the kick pending. The column has a deferred tail and partial rebuilds.
+    let lateral = Lateral::Walls { width: 20.0 * D };
+    let pos: Vec<Vec2> = column(2400, 20.0 * D, 300.0 * D, 13)
+        .into_iter()
+        .map(|p| p + Vec2::new(0.0, 10.0 * D))
+        .collect();
+    let vel = vec![Vec2::new(0.0, -200.0); pos.len()];
+    let make = || {
+        let mut w = World::new(spec(pos.clone(), vel.clone(), 0.8, 0.7, lateral)).unwrap();
+        w.options.defer_tail = true;
+        w
+    };
+    let (mut a, mut b) = (make(), make());
+    let (mut pa, mut pb) = (Pipeline::new(), Pipeline::new());
+    let (mut synced, mut deferred) = (0, 0);
+    for k in 0..4000 {
+        pa.step(&mut a).unwrap();
+        deferred = deferred.max(a.len() - a.active_end());
+        pb.step_leaving_kick(&mut b).unwrap();
+        assert!(b.kick_pending());
+        if k % 377 == 0 {
+            b.sync();
+            assert!(!b.kick_pending());
+            assert_eq!(a.kinetic_energy().to_bits(), b.kinetic_energy().to_bits());
+            synced += 1;
+        }
+        if k == 2000 {
+            let mut out = dem::codec::Writer::new();
+            dem::checkpoint::encode_state(&b, &mut out);
+            assert!(b.kick_pending(), "the checkpoint syncs a copy");
+            let mut c = make();
+            Pipeline::new().prepare(&mut c).unwrap();
+            let mut r = dem::codec::Reader::new(&out.buf);
+            dem::checkpoint::decode_state(&mut c, &mut r).unwrap();
+            (b, pb) = (c, Pipeline::new());
+        }
+    }
+    assert!(synced > 5);
+    assert!(deferred > 300, "the tail must engage: {deferred} discs");
+    assert!(
+        a.neighbors.partial_builds > 0,
+        "partial rebuilds must occur"
+    );
+    a.sync();
+    b.sync();
+    same_discs(&a, &b);
+    assert_eq!(a.impulses, b.impulses);
+    assert_eq!(a.neighbors.chunks, b.neighbors.chunks);
 }
 
 /// The two worlds hold the same discs bit for bit (names the first difference).

@@ -154,8 +154,9 @@ pub struct Frontier {
     pub tol2: f64,
 }
 
-/// v += ½Δt·F/m, ω += ½Δt·τ/I, then x += Δt·v, for discs `0..n` (the rest is the deferred
-/// tail, see `tail.rs`). Returns the largest squared displacement since the
+/// v += ½Δt·F/m, ω += ½Δt·τ/I (twice when `pending`: the last step's second half kick, left
+/// pending, then this step's first, from the same forces), then x += Δt·v, for discs `0..n`
+/// (the rest is the deferred tail, see `tail.rs`). Returns the largest squared displacement since the
 /// last rebuild among the non-frozen discs, whether one of them crossed the [`Frontier`], and the
 /// first non-finite disc, if any. Deterministic (max, or and first index do not depend on the
 /// order of reduction). `kernel` picks the scalar loop or the vector one (the same bits).
@@ -167,8 +168,7 @@ pub fn kick_drift(
     p: &mut Particles,
     n: usize,
     cuts: &Cuts,
-    half_dt_m: f64,
-    half_dt_i: f64,
+    (half_dt_m, half_dt_i, pending): (f64, f64, bool),
     dt: f64,
     fr: Frontier,
     records: Option<&mut [[f64; 4]]>,
@@ -221,7 +221,8 @@ pub fn kick_drift(
         };
         let len = c.len();
         let mut acc = Running::EMPTY;
-        drift_chunk(kernel, &mut c, (half_dt_m, half_dt_i, dt), &fr, &mut acc);
+        let steps = (half_dt_m, half_dt_i, dt);
+        drift_chunk(kernel, &mut c, (steps, pending), &fr, &mut acc);
         let Chunk { x, xr, y, yr, .. } = c;
         let non_finite = if acc.bad {
             (0..len)
@@ -253,7 +254,7 @@ pub fn kick_drift(
 fn drift_chunk(
     kernel: Kernel,
     c: &mut Chunk,
-    steps: (f64, f64, f64),
+    steps: ((f64, f64, f64), bool),
     fr: &Frontier,
     acc: &mut Running,
 ) {

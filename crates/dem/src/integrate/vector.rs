@@ -64,7 +64,7 @@ impl Chunk<'_> {
 pub(super) unsafe fn run<L: Lanes>(
     c: &mut Chunk,
     (from, to): (usize, usize),
-    (hm, hi, dt): (f64, f64, f64),
+    ((hm, hi, dt), twice): ((f64, f64, f64), bool),
     fr: &Frontier,
     acc: &mut Running,
 ) {
@@ -84,10 +84,24 @@ pub(super) unsafe fn run<L: Lanes>(
         let (mut frontier, mut bad) = (0u32, 0u32);
         let mut k = from;
         while k < to {
-            // v += ½Δt·F/m, ω += ½Δt·τ/I, then x += Δt·v.
-            let vx = L::load(c.vx.as_ptr().add(k)) + hm * L::load(c.fx.as_ptr().add(k));
-            let vy = L::load(c.vy.as_ptr().add(k)) + hm * L::load(c.fy.as_ptr().add(k));
-            let om = L::load(c.om.as_ptr().add(k)) + hi * L::load(c.tq.as_ptr().add(k));
+            // v += ½Δt·F/m, ω += ½Δt·τ/I (first the last step's pending one, if `twice`),
+            // then x += Δt·v.
+            let (fx, fy, tq) = (
+                L::load(c.fx.as_ptr().add(k)),
+                L::load(c.fy.as_ptr().add(k)),
+                L::load(c.tq.as_ptr().add(k)),
+            );
+            let mut vx = L::load(c.vx.as_ptr().add(k));
+            let mut vy = L::load(c.vy.as_ptr().add(k));
+            let mut om = L::load(c.om.as_ptr().add(k));
+            if twice {
+                vx = vx + hm * fx;
+                vy = vy + hm * fy;
+                om = om + hi * tq;
+            }
+            let vx = vx + hm * fx;
+            let vy = vy + hm * fy;
+            let om = om + hi * tq;
             vx.store(c.vx.as_mut_ptr().add(k));
             vy.store(c.vy.as_mut_ptr().add(k));
             om.store(c.om.as_mut_ptr().add(k));
@@ -165,7 +179,7 @@ pub(super) mod isa {
             pub(in crate::integrate) unsafe fn $name(
                 c: &mut Chunk,
                 range: (usize, usize),
-                steps: (f64, f64, f64),
+                steps: ((f64, f64, f64), bool),
                 fr: &Frontier,
                 acc: &mut Running,
             ) {
