@@ -4,8 +4,10 @@
 //! same order, so the same bits, and one pass over the discs' velocities and forces fewer per
 //! step. [`World::sync`] gives it instead when the world is to be read in between.
 
+use crate::integrate;
 use crate::neighbor::CHUNK;
-use crate::team::{self, chunked};
+use crate::step::HalfKick;
+use crate::team::{self, Cuts};
 use crate::world::World;
 
 impl World {
@@ -23,31 +25,18 @@ impl World {
         self.settle_kick();
     }
 
-    /// Give a pending second half kick to every active disc, as the step would have
-    /// (`integrate::kick_chunk`, the same factors).
+    /// Give a pending second half kick to every active disc, as the step would have (the
+    /// step's factors and `integrate::kick_chunk`; each disc's kick is its own, so an even cut
+    /// of the discs gives the same bits).
     pub(crate) fn settle_kick(&mut self) {
         if !self.book.kick_pending {
             return;
         }
         self.book.kick_pending = false;
-        let h = 0.5 * self.params.dt;
-        let (hm, hi) = (h / self.params.mass, h / self.params.inertia);
+        let k = HalfKick::of(self);
         let n = self.active_end();
-        let p = &mut self.particles;
-        let (vx, vy, om) = (&mut p.vx[..n], &mut p.vy[..n], &mut p.omega[..n]);
-        let (fx, fy, tq) = (&p.fx[..n], &p.fy[..n], &p.tq[..n]);
-        // Each disc's kick is its own, so any cut of the discs gives the same bits.
-        let count = n.div_ceil(CHUNK);
-        let m = team::members();
-        let homes = (0..m).map(|t| t * count / m..(t + 1) * count / m);
-        team::run_homed(chunked!(CHUNK; vx, vy, om), homes, |c, (vx, vy, om)| {
-            let (lo, len) = (c * CHUNK, vx.len());
-            crate::integrate::kick_chunk(
-                (vx, vy, om),
-                (&fx[lo..lo + len], &fy[lo..lo + len], &tq[lo..lo + len]),
-                hm,
-                hi,
-            );
-        });
+        let mut cuts = Cuts::default();
+        cuts.balance(std::iter::repeat_n(1.0, n.div_ceil(CHUNK)), team::members());
+        integrate::kick(&mut self.particles, n, &cuts, k.m, k.i);
     }
 }

@@ -442,14 +442,14 @@ impl Pipeline {
 
 /// Half a time step's kick factors: ½Δt [s], ½Δt/m_p [s/kg], ½Δt/I_p [s/(kg·m²)].
 #[derive(Clone, Copy, Debug)]
-struct HalfKick {
-    h: f64,
-    m: f64,
-    i: f64,
+pub(crate) struct HalfKick {
+    pub(crate) h: f64,
+    pub(crate) m: f64,
+    pub(crate) i: f64,
 }
 
 impl HalfKick {
-    fn of(w: &World) -> Self {
+    pub(crate) fn of(w: &World) -> Self {
         let h = 0.5 * w.params.dt;
         HalfKick {
             h,
