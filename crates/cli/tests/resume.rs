@@ -299,4 +299,17 @@ fn bench_times_the_steps_after_a_checkpoint_and_leaves_it_alone() {
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("--set"), "{err}");
+    // A missing checkpoint is named as such, not as a case key.
+    let missing = tmp.path().join("none").join("checkpoint.bin");
+    let o = bin()
+        .args(["bench", "--from"])
+        .arg(&missing)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&*missing.display().to_string()) && err.contains("cannot read the checkpoint"),
+        "{err}"
+    );
 }

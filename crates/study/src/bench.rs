@@ -132,9 +132,20 @@ pub fn bench(
             (run, title)
         }
         Start::Checkpoint(path) => {
-            if !sets.is_empty() || write_data.is_some() {
-                return Err(InputError::Resume {
-                    message: "--set and --write-data do not apply to a bench from a checkpoint (its case is the one it was taken with); leave them out".into(),
+            // The case is the one the checkpoint was taken with (the CLI refuses these too).
+            if let Some(arg) = sets.first() {
+                return Err(InputError::Set {
+                    arg: arg.clone(),
+                    message:
+                        "a bench from a checkpoint runs the checkpoint's own case; leave --set out"
+                            .into(),
+                }
+                .into());
+            }
+            if let Some(data) = write_data {
+                return Err(InputError::Folder {
+                    path: data.display().to_string(),
+                    message: "--write-data writes a built-in case's initial state; leave it out with --from".into(),
                 }
                 .into());
             }
@@ -215,11 +226,16 @@ fn from_case(
 /// the title of the bench.
 fn from_checkpoint(path: &Path, steps: u64, pipe: dem::Pipeline) -> Result<(Run, String)> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| InputError::Initial {
+    let unusable = |message: String| InputError::Folder {
         path: shown.clone(),
-        message: format!("cannot read the checkpoint: {e}"),
+        message,
+    };
+    let bytes = std::fs::read(path).map_err(|e| {
+        unusable(format!(
+            "cannot read the checkpoint ({e}); a run writes DIR/checkpoint.bin every run.checkpoint_every_t_bar"
+        ))
     })?;
-    let parsed = case::checkpoint::parse(&bytes).map_err(InputError::Case)?;
+    let parsed = case::checkpoint::parse(&bytes).map_err(|e| unusable(e.to_string()))?;
     let file = parse_case(parsed.case_toml, &shown, &[])?;
     let c = file.validate().map_err(InputError::Case)?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
