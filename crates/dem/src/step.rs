@@ -295,6 +295,7 @@ impl Pipeline {
             motion,
             span,
             &self.cuts,
+            self.kernel,
         )?;
         w.settle_tail(limit, sorts);
         // The rebuild may have moved discs from the span's first row on (wrapped across a

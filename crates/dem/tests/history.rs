@@ -96,6 +96,7 @@ fn every_rebuild_carries_each_contact_history_exactly() {
                         motion,
                         neighbor::Span::FULL,
                         &dem::Cuts::default(),
+                        dem::Kernel::best(),
                     )
                     .unwrap();
                 assert_eq!(histories(&c), before, "periodic {period:?}, step {k}");

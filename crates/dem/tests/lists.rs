@@ -1,7 +1,10 @@
 //! The neighbour lists against brute force: with quiet and mobile discs (two skins), every pair
 //! is listed exactly when the rule of `neighbor/build.rs` says so at the discs' reference
 //! positions, once (under its lower index), each chunk's reach covers its entries, and no
-//! touching pair is ever missing between rebuilds, partial rebuilds included.
+//! touching pair is ever missing between rebuilds, partial rebuilds included. Every check runs
+//! with each kernel the processor has (the candidate scans' distance test runs with the
+//! kernel's instructions) and the lists of all kernels are compared entry for entry; a kernel
+//! the processor lacks is named as skipped in the test's output.
 
 mod common;
 use common::*;
@@ -84,10 +87,49 @@ fn check(lateral: Lateral, seed: u64, free_flight: bool) {
     check_world(w, free_flight, 600);
 }
 
-/// Steps `w`, checking the lists against brute force at every step; returns it.
-fn check_world(mut w: World, free_flight: bool, steps: usize) -> World {
+/// Every kernel this processor runs, the scalar one first; the others are named as skipped.
+fn kernels() -> Vec<Kernel> {
+    let mut runs = Vec::new();
+    for isa in dem::simd::Isa::ALL {
+        match Kernel::new(isa) {
+            Some(k) => runs.push(k),
+            None => eprintln!("skipped: the {isa} kernel (this processor lacks it)"),
+        }
+    }
+    runs
+}
+
+/// Steps a copy of `w` with each kernel, checking the lists against brute force at every
+/// step, and checks that every kernel listed the same entries, in the same order, with the
+/// same histories, at the end; returns the scalar kernel's world.
+fn check_world(w: World, free_flight: bool, steps: usize) -> World {
+    let mut worlds = kernels()
+        .into_iter()
+        .map(|k| (k, check_kernel(w.clone(), free_flight, steps, k)));
+    let (_, first) = worlds.next().expect("the scalar kernel");
+    for (k, other) in worlds {
+        for (a, b) in first.neighbors.chunks.iter().zip(&other.neighbors.chunks) {
+            assert!(
+                a.start == b.start
+                    && a.nbr == b.nbr
+                    && a.row == b.row
+                    && a.xi
+                        .iter()
+                        .map(|x| x.to_bits())
+                        .eq(b.xi.iter().map(|x| x.to_bits())),
+                "the {} kernel listed other entries than the scalar one",
+                k.name()
+            );
+        }
+    }
+    first
+}
+
+/// Steps `w` with `kernel`, checking the lists against brute force at every step; returns it.
+fn check_kernel(mut w: World, free_flight: bool, steps: usize, kernel: Kernel) -> World {
     w.options.free_flight = free_flight;
     let mut pipe = Pipeline::new();
+    pipe.kernel = kernel;
     let (s, sm) = (w.neighbors.skin, w.neighbors.skin_mobile);
     let mut builds = 0;
     let mut saw_mobile = (false, false);

@@ -26,6 +26,7 @@
 mod build;
 mod partial;
 mod prep;
+mod scan;
 
 pub use partial::{Span, PARTIAL_MOVED};
 
@@ -178,8 +179,10 @@ pub struct NeighborList {
     cell_of: Vec<u32>,
     /// Cell-ordered disc indices (the counting sort's output).
     perm: Vec<u32>,
-    /// Positions and frozen flags in cell order (`xs[k]` is disc `perm[k]`'s x).
+    /// Reference positions in cell order (`xs[k]` is disc `perm[k]`'s x), x as NaN where the
+    /// disc is frozen (`xs`) or not quiet (`xq`), for the scans (see `build::Source`).
     xs: Vec<f64>,
+    xq: Vec<f64>,
     ys: Vec<f64>,
     /// Classes in cell order (`build::QUIET`, `MOBILE`, `FROZEN`).
     cls: Vec<u8>,
@@ -252,7 +255,8 @@ impl NeighborList {
     /// [`Span`] and [`NeighborList::partial_span`]; a re-sort is always full). Pairs are listed
     /// by the discs' reference positions, which the rebuild sets to the current ones from
     /// `span.reset_from` on. Each chunk's rows are built by the member of the team whose home
-    /// run of `cuts` holds the chunk (see `crate::team`; the lists do not depend on it).
+    /// run of `cuts` holds the chunk (see `crate::team`; the lists do not depend on it), its
+    /// distance tests run with `kernel`'s instructions (nor do they depend on that).
     #[allow(clippy::too_many_arguments)]
     pub fn rebuild(
         &mut self,
@@ -263,6 +267,7 @@ impl NeighborList {
         motion: Motion,
         span: Span,
         cuts: &crate::team::Cuts,
+        kernel: crate::simd::Kernel,
     ) -> Result<(), DemError> {
         let n_all = p.n_local;
         let n = limit.min(n_all);
@@ -312,7 +317,7 @@ impl NeighborList {
         frozen += prep::classify(p, (r0, n), &classes, cuts);
         self.frozen = frozen;
         self.gather_cells(p, lo, n, sorted);
-        self.build_lists(p, lo, n, sorted, skin_m, cuts);
+        self.build_lists(p, lo, n, sorted, skin_m, cuts, kernel);
         self.builds += 1;
         self.partial_builds += !span.is_full() as u64;
         self.rebuilt_rows += (n - lo) as u64;
@@ -493,7 +498,7 @@ impl NeighborList {
                 + self.perm.capacity()
                 + self.old_ids.capacity())
                 * 4
-            + (self.xs.capacity() + self.ys.capacity()) * 8
+            + (self.xs.capacity() + self.xq.capacity() + self.ys.capacity()) * 8
             + self.cls.capacity()
             + self.mobile_grid.heap_bytes()
             + self.old_contacts.heap_bytes()
