@@ -1,8 +1,8 @@
 //! How the team's threads wait for one another: spin briefly, then park until rung.
 //!
 //! A [`Bell`] belongs to one waiting thread. The waiter spins on its condition for
-//! [`SPIN_ROUNDS`] rounds (tens of µs, long enough to cover the gaps between the parallel loops of
-//! one step, so a step's posts never pay a wake-up), then raises its `sleeping` flag and parks.
+//! [`SPIN_ROUNDS`] rounds (some hundred µs, long enough to cover the gaps between the parallel
+//! loops of one step, so a step's posts seldom pay a wake-up), then raises its `sleeping` flag and parks.
 //! Whoever makes the condition true rings the bell afterwards: one load of a line the waiter
 //! writes only when it goes to sleep, so ringing a thread that is awake costs next to nothing.
 //!
@@ -26,10 +26,15 @@ use std::sync::atomic::{fence, AtomicBool, Ordering};
 use std::thread::{current, park, Thread};
 
 /// Rounds a waiter spins before it parks. One round is a check of the condition and a
-/// `spin_loop` hint (a `pause`: about 10–40 ns on current x86-64 cores), so this is some tens of
-/// µs. Under loom, one round: the model checker explores the park either way.
+/// `spin_loop` hint (a `pause`: about 10–40 ns on current x86-64 cores), so this is a few
+/// hundred µs at most (8192 rounds took 0.26 ms on the AMD EPYC VM of `docs/performance.md`).
+/// That covers the leader's serial work inside a rebuild of tens of thousands of discs: with
+/// 2048 rounds a helper parked about six times per rebuild in the dense benchmark (13,727
+/// futex calls over its 24,000 steps, 3,000 with 8192), and each wake-up costs the step about
+/// 25 µs on that VM (a park/unpark round trip). Under loom, one round: the model checker
+/// explores the park either way.
 #[cfg(not(loom))]
-pub(super) const SPIN_ROUNDS: u32 = 2048;
+pub(super) const SPIN_ROUNDS: u32 = 8192;
 #[cfg(loom)]
 pub(super) const SPIN_ROUNDS: u32 = 1;
 
