@@ -542,3 +542,19 @@ pub fn min_image(d: f64, w: f64) -> f64 {
         d
     }
 }
+
+/// [`min_image`] over a lane type: the same comparisons and operations, lane by lane, so the
+/// same bits as the scalar function in every lane.
+///
+/// # Safety
+/// The processor runs `L`'s instructions.
+#[inline(always)]
+pub(crate) unsafe fn min_image_lanes<L: crate::simd::Lanes>(d: L, w: f64) -> L {
+    // SAFETY: the caller's contract.
+    unsafe {
+        let wv = L::splat(w);
+        let above = d.gt(L::splat(0.5 * w));
+        let below = d.lt(L::splat(-0.5 * w));
+        L::select(above, d - wv, L::select(below, d + wv, d))
+    }
+}

@@ -10,7 +10,7 @@
 //! ([`super::build::Source`]), so its distance test fails as the class test would.
 
 use super::build::{col_runs, MobileGrid, Source};
-use super::{min_image, Grid, ListChunk, CHUNK};
+use super::{min_image, min_image_lanes, Grid, ListChunk, CHUNK};
 use crate::contact::history::{self, OldContacts};
 use crate::particles::Particles;
 use crate::simd::{Isa, Kernel, Lanes};
@@ -281,11 +281,7 @@ unsafe fn block_hits<L: Lanes>(
         for v in (0..whole).step_by(L::N) {
             let mut dx = L::load(xs.as_ptr().add(v)) - px;
             if let Some(w) = period {
-                // min_image: d − w above w/2, d + w below −w/2.
-                let wv = L::splat(w);
-                let above = dx.gt(L::splat(0.5 * w));
-                let below = dx.lt(L::splat(-0.5 * w));
-                dx = L::select(above, dx - wv, L::select(below, dx + wv, dx));
+                dx = min_image_lanes(dx, w);
             }
             let dy = L::load(ys.as_ptr().add(v)) - py;
             let hit = (dx * dx + dy * dy).lt(cut);

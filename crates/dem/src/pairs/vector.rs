@@ -24,7 +24,7 @@
 
 use super::{Kinematics, PairStat, Shares};
 use crate::contact::{law, Coeffs, ContactModel};
-use crate::neighbor::{ListChunk, CHUNK};
+use crate::neighbor::{min_image_lanes, ListChunk, CHUNK};
 use crate::simd::{Lanes, Real};
 use std::cell::RefCell;
 
@@ -405,11 +405,7 @@ unsafe fn screen_vector<L: Lanes>(
         let ((xi, yi), (xj, yj)) = both_discs::<L>((x, y), (rec, 0), (ii, jj));
         let mut dx = xj - xi;
         if let Some(w) = g.period {
-            // min_image: d − w above w/2, d + w below −w/2.
-            let wv = L::splat(w);
-            let above = dx.gt(L::splat(0.5 * w));
-            let below = dx.lt(L::splat(-0.5 * w));
-            dx = L::select(above, dx - wv, L::select(below, dx + wv, dx));
+            dx = min_image_lanes(dx, w);
         }
         let dy = yj - yi;
         let r2 = dx * dx + dy * dy;
