@@ -2,34 +2,19 @@
 //!
 //! History lives beside each neighbour-list entry (one ξ per pair, see
 //! [`crate::neighbor::ListChunk`]; the list is a half list, so a pair has one entry, under the
-//! lower array index). When the list is rebuilt and the discs are re-sorted, array indices change
-//! and a pair may end up under its other disc, so a pair's ξ is found again by the stable ids of
-//! its discs: before the new list is built, the previous list's contacts are gathered into a
-//! table that holds each contact under both its discs ([`OldContacts::gather`]); the new entry
-//! (i, j) then looks up disc i's row for the id of j. A rebuild that does not re-sort keeps every
-//! index, so a pair stays under the same disc and its entry is found in that disc's previous row
-//! by the partner's index ([`Row::direct`]), with no table. Entries whose ξ is zero (no contact,
-//! or a contact with no tangential displacement, which behaves identically) are not carried, so
-//! ended contacts are pruned at every rebuild.
+//! lower array index). The previous list is kept through the rebuild, in the previous array
+//! order, and each new entry (i, j) takes its ξ from the previous entry of the same pair
+//! ([`Previous`]): that of the pair's lower previous index, found by the other's previous
+//! index. A rebuild that does not re-sort keeps every index, so this is disc i's own previous
+//! row; after a re-sort the previous indices come from the sort's permutation, and a pair may
+//! have been listed under either of its discs. Stable ids need no table: the permutation maps
+//! each disc to where it was. Entries whose ξ is zero (no contact, or a contact with no
+//! tangential displacement, which behaves identically) carry nothing, so ended contacts are
+//! pruned at every rebuild.
 
 use crate::neighbor::{ListChunk, CHUNK};
 
-/// The contacts (ξ ≠ 0) of the previous list, in the previous array order, each under both of
-/// its discs (CSR by previous index). Scratch of the rebuild: no allocation once warm.
-#[derive(Clone, Debug, Default)]
-pub struct OldContacts {
-    /// `start[i]..start[i + 1]` are the contacts of previous disc i (`n + 1` entries).
-    start: Vec<u32>,
-    /// Stable id of the partner.
-    id: Vec<u32>,
-    /// ξ of the contact [m].
-    xi: Vec<f64>,
-    /// The contacts once each: (disc, partner, ξ).
-    pairs: Vec<(u32, u32, f64)>,
-}
-
-/// One disc's previous contacts: partners by key (stable id from [`OldContacts::of`], array
-/// index from [`Row::direct`]) and their ξ.
+/// One disc's previous entries: partners by previous array index, and their ξ [m].
 #[derive(Clone, Copy, Debug)]
 pub struct Row<'a> {
     key: &'a [u32],
@@ -37,8 +22,8 @@ pub struct Row<'a> {
 }
 
 impl<'a> Row<'a> {
-    /// The previous entries of disc `i` in `old` (a half list in the current array order, so
-    /// keyed by the partner's index), when the indices did not change.
+    /// The entries of disc `i` in `old`, a half list: keyed by the partner's index in the same
+    /// array order (none when `i` has no row there).
     #[inline]
     pub fn direct(old: &'a [ListChunk], i: usize) -> Row<'a> {
         let empty = Row { key: &[], xi: &[] };
@@ -67,67 +52,52 @@ impl<'a> Row<'a> {
     }
 }
 
-impl OldContacts {
-    /// Gather the contacts of `old` (a half list over `n` discs; `old_ids` their stable ids, in
-    /// the same order). An empty `old` (the first build) gives no contacts.
-    pub fn gather(&mut self, old: &[ListChunk], old_ids: &[u32], n: usize) {
-        // The contacts, once each, as (disc, partner, ξ).
-        self.pairs.clear();
-        for (c, chunk) in old.iter().enumerate() {
-            for k in 0..chunk.start.len().saturating_sub(1) {
-                let i = (c * CHUNK + k) as u32;
-                let (a, b) = (chunk.start[k] as usize, chunk.start[k + 1] as usize);
-                for (&j, &xi) in chunk.nbr[a..b].iter().zip(&chunk.xi[a..b]) {
-                    if xi != 0.0 {
-                        self.pairs.push((i, j, xi));
-                    }
-                }
-            }
-        }
-        // Count into start[i + 2], prefix-sum so start[i + 1] is row i's beginning, fill using
-        // start[i + 1] as the cursor: afterwards start[i]..start[i + 1] is row i.
-        self.start.clear();
-        self.start.resize(n + 2, 0);
-        for &(i, j, _) in &self.pairs {
-            self.start[i as usize + 2] += 1;
-            self.start[j as usize + 2] += 1;
-        }
-        for i in 2..n + 2 {
-            self.start[i] += self.start[i - 1];
-        }
-        let total = self.start[n + 1] as usize;
-        self.id.clear();
-        self.id.resize(total, 0);
-        self.xi.clear();
-        self.xi.resize(total, 0.0);
-        for &(i, j, xi) in &self.pairs {
-            for (a, b) in [(i as usize, j as usize), (j as usize, i as usize)] {
-                let s = self.start[a + 1] as usize;
-                self.id[s] = old_ids[b];
-                self.xi[s] = xi;
-                self.start[a + 1] += 1;
-            }
-        }
-        self.start.truncate(n + 1);
-    }
+/// Disc i's previous contacts in a rebuild's new rows: the previous list (over the previous
+/// array order) and the map from new to previous indices after a re-sort.
+#[derive(Clone, Copy, Debug)]
+pub struct Previous<'a> {
+    old: &'a [ListChunk],
+    /// New index → previous index after a re-sort (indices from its length on did not move);
+    /// `None` when no disc moved.
+    perm: Option<&'a [u32]>,
+    /// Disc i's previous index and previous row.
+    old_i: usize,
+    own: Row<'a>,
+}
 
-    /// The previous contacts of previous disc `old_i` (none when out of range).
+/// The previous index of the disc now at `i`.
+#[inline]
+fn previous_index(perm: Option<&[u32]>, i: usize) -> usize {
+    match perm {
+        Some(p) => p.get(i).map_or(i, |&o| o as usize),
+        None => i,
+    }
+}
+
+impl<'a> Previous<'a> {
+    /// Disc `i`'s previous contacts in `old` (empty for the first build), `perm` as in
+    /// [`Previous`].
     #[inline]
-    pub fn of(&self, old_i: usize) -> Row<'_> {
-        match (self.start.get(old_i), self.start.get(old_i + 1)) {
-            (Some(&a), Some(&b)) => Row {
-                key: &self.id[a as usize..b as usize],
-                xi: &self.xi[a as usize..b as usize],
-            },
-            _ => Row { key: &[], xi: &[] },
+    pub fn of(old: &'a [ListChunk], perm: Option<&'a [u32]>, i: usize) -> Self {
+        let old_i = previous_index(perm, i);
+        Previous {
+            old,
+            perm,
+            old_i,
+            own: Row::direct(old, old_i),
         }
     }
 
-    /// Heap bytes held.
-    pub fn heap_bytes(&self) -> usize {
-        (self.start.capacity() + self.id.capacity()) * 4
-            + self.xi.capacity() * 8
-            + self.pairs.capacity() * 16
+    /// The ξ of the previous contact with the disc now at `j` [m], or 0: the pair's entry was
+    /// under the lower of their previous indices.
+    #[inline]
+    pub fn xi(&self, j: usize) -> f64 {
+        let old_j = previous_index(self.perm, j);
+        if old_j > self.old_i {
+            self.own.get(old_j as u32)
+        } else {
+            Row::direct(self.old, old_j).get(self.old_i as u32)
+        }
     }
 }
 
@@ -145,16 +115,6 @@ mod tests {
             ..ListChunk::default()
         };
         chunk.set_rows();
-        let ids = [10, 11, 12];
-        let mut t = OldContacts::default();
-        t.gather(std::slice::from_ref(&chunk), &ids, 3);
-        assert_eq!(t.of(0).get(12), 0.5);
-        assert_eq!(t.of(2).get(10), 0.5);
-        assert_eq!(t.of(1).get(12), -0.25);
-        assert_eq!(t.of(2).get(11), -0.25);
-        assert_eq!(t.of(0).get(11), 0.0);
-        assert_eq!(t.of(1).get(10), 0.0);
-        assert_eq!(t.of(3).get(10), 0.0);
         // Indices unchanged: the old rows themselves, by index.
         let old = [chunk];
         assert_eq!(Row::direct(&old, 0).get(2), 0.5);
@@ -162,8 +122,19 @@ mod tests {
         assert_eq!(Row::direct(&old, 1).get(2), -0.25);
         assert_eq!(Row::direct(&old, 2).get(0), 0.0);
         assert_eq!(Row::direct(&old, 7).get(0), 0.0);
+        assert_eq!(Previous::of(&old, None, 0).xi(2), 0.5);
+        assert_eq!(Previous::of(&old, None, 1).xi(2), -0.25);
+        assert_eq!(Previous::of(&old, None, 0).xi(1), 0.0);
+        // Re-sorted: new 0, 1, 2 were 2, 0, 1, and disc 3 (past the permutation) stayed. The
+        // pair (0, 2) is now (1, 0), listed under new 0 but found under its old lower index.
+        let perm = [2, 0, 1];
+        assert_eq!(Previous::of(&old, Some(&perm), 0).xi(1), 0.5);
+        assert_eq!(Previous::of(&old, Some(&perm), 1).xi(0), 0.5);
+        assert_eq!(Previous::of(&old, Some(&perm), 0).xi(2), -0.25);
+        assert_eq!(Previous::of(&old, Some(&perm), 2).xi(0), -0.25);
+        assert_eq!(Previous::of(&old, Some(&perm), 1).xi(2), 0.0);
+        assert_eq!(Previous::of(&old, Some(&perm), 0).xi(3), 0.0);
         // The first build: nothing carried.
-        t.gather(&[], &ids, 3);
-        assert_eq!(t.of(2).get(10), 0.0);
+        assert_eq!(Previous::of(&[], Some(&perm), 0).xi(1), 0.0);
     }
 }

@@ -182,11 +182,8 @@ impl NeighborList {
         }
         let g: Grid = self.grid;
         let cutm = self.diameter + skin_m;
-        // After a re-sort, the previous contacts by stable id under both their discs; else each
-        // disc's previous row, by index (see `contact/history.rs`).
-        if sorted {
-            self.old_contacts.gather(&self.spare, &self.old_ids, n_all);
-        }
+        // Each pair's history from its previous entry, through the re-sort's permutation if
+        // the store was re-sorted (see `contact/history.rs`).
         let map = if sorted { None } else { Some(&self.perm[..]) };
         let mg = &self.mobile_grid;
         let ctx = scan::Ctx {
@@ -196,8 +193,6 @@ impl NeighborList {
             cell_start: &self.cell_start,
             // Rows of the main grid that have cell runs (see `bin`).
             rows: (0, (self.cell_start.len() - 1) / g.nx - 1),
-            sorted,
-            old_contacts: &self.old_contacts,
             old_list: &self.spare,
             perm: sorted.then_some(&self.perm[..]),
             p,

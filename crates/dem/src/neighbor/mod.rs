@@ -187,8 +187,6 @@ pub struct NeighborList {
     /// Classes in cell order (`build::QUIET`, `MOBILE`, `FROZEN`).
     cls: Vec<u8>,
     mobile_grid: build::MobileGrid,
-    old_ids: Vec<u32>,
-    old_contacts: crate::contact::history::OldContacts,
     /// Per cell column: top of the disturbed sand, and the height above which discs are mobile.
     col_top: Vec<f64>,
     col_above: Vec<f64>,
@@ -290,8 +288,6 @@ impl NeighborList {
         // Only with the longer skin can a disc be mobile.
         self.agitated_above(p, lo, n, if longer { motion.floor } else { f64::INFINITY });
         if sorted {
-            self.old_ids.clear();
-            self.old_ids.extend_from_slice(&p.id);
             // The tail keeps its places (it is in cell order from an earlier re-sort).
             p.permute(&self.perm, &mut self.permute);
         }
@@ -493,15 +489,10 @@ impl NeighborList {
         };
         lists(&self.chunks)
             + lists(&self.spare)
-            + (self.cell_start.capacity()
-                + self.cell_of.capacity()
-                + self.perm.capacity()
-                + self.old_ids.capacity())
-                * 4
+            + (self.cell_start.capacity() + self.cell_of.capacity() + self.perm.capacity()) * 4
             + (self.xs.capacity() + self.xq.capacity() + self.ys.capacity()) * 8
             + self.cls.capacity()
             + self.mobile_grid.heap_bytes()
-            + self.old_contacts.heap_bytes()
             + (self.col_top.capacity() + self.col_above.capacity()) * 8
     }
 

@@ -11,7 +11,7 @@
 
 use super::build::{col_runs, MobileGrid, Source};
 use super::{min_image, min_image_lanes, Grid, ListChunk, CHUNK};
-use crate::contact::history::{self, OldContacts};
+use crate::contact::history::Previous;
 use crate::particles::Particles;
 use crate::simd::{Isa, Kernel, Lanes};
 
@@ -27,10 +27,7 @@ pub(super) struct Ctx<'a> {
     /// Cell runs of the main grid, and the rows that have them.
     pub cell_start: &'a [u32],
     pub rows: (usize, usize),
-    /// Whether this rebuild re-sorted the store.
-    pub sorted: bool,
-    /// After a re-sort, the previous contacts by stable id; else the previous rows.
-    pub old_contacts: &'a OldContacts,
+    /// The previous list, in the previous array order (see [`Previous`]).
     pub old_list: &'a [ListChunk],
     /// New index → old index after a re-sort.
     pub perm: Option<&'a [u32]>,
@@ -111,22 +108,12 @@ unsafe fn disc_row<L: Lanes>(ctx: &Ctx, i: usize, lo: usize, chunk: &mut ListChu
     // The cell binned for this disc (indexed by its index at binning time).
     let cell = ctx.cell_of[old_i - ctx.kept * CHUNK] as usize;
     let (cx, cy) = (cell % g.nx, cell / g.nx);
-    let contacts = if ctx.sorted {
-        ctx.old_contacts.of(old_i)
-    } else {
-        history::Row::direct(ctx.old_list, i)
-    };
     let disc = Disc {
         i,
         lo,
         at: (ctx.p.x_ref[i], ctx.p.y_ref[i]),
         cell: (cx, cy),
-        contacts,
-        id: if ctx.sorted {
-            Some(&ctx.p.id[..])
-        } else {
-            None
-        },
+        contacts: Previous::of(ctx.old_list, ctx.perm, i),
     };
     let periodic = g.period.is_some();
     let main = (ctx.cell_start, ctx.rows);
@@ -160,9 +147,8 @@ struct Disc<'a> {
     /// Reference position [m] and cell.
     at: (f64, f64),
     cell: (usize, usize),
-    /// Its previous contacts, by stable id (`id` given) or by index.
-    contacts: history::Row<'a>,
-    id: Option<&'a [u32]>,
+    /// Its previous contacts.
+    contacts: Previous<'a>,
 }
 
 /// Rows cy − r ..= cy + r, within rows `row_lo..=row_hi`, of a grid whose cell runs are
@@ -246,8 +232,7 @@ unsafe fn scan<L: Lanes>(
             }
             chunk.nbr.push(j as u32);
             chunk.row.push((d.i - d.lo) as u8);
-            let key = d.id.map_or(j as u32, |id| id[j]);
-            chunk.xi.push(d.contacts.get(key));
+            chunk.xi.push(d.contacts.xi(j));
         }
     }
 }
