@@ -7,6 +7,8 @@
 //! ghosts (`n_local == len()`): periodic sides use the minimum-image convention instead.
 
 use crate::math::Vec2;
+use crate::neighbor::CHUNK;
+use crate::team::{self, Cuts, Strided};
 
 /// Number of plane walls a disc can touch: the target, the left and the right side wall.
 pub const N_WALLS: usize = 3;
@@ -184,33 +186,31 @@ impl Particles {
         Vec2::new(self.vx[i], self.vy[i])
     }
 
-    /// Reorder every per-disc array so that new entry `k` is old entry `perm[k]`.
+    /// Reorder every per-disc array so that new entry `k` is old entry `perm[k]`, by the team
+    /// of `cuts` (each array gathered into `scratch` and copied back, chunk by chunk).
     /// `scratch` is reused between calls so re-sorting allocates nothing once warm.
     /// A `perm` shorter than the store permutes its first `perm.len()` entries among themselves
     /// (it must map `0..perm.len()` onto itself) and leaves the rest in place.
-    pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
+    pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch, cuts: &Cuts) {
         debug_assert!(perm.len() <= self.len());
-        fn apply<T: Copy>(v: &mut [T], perm: &[u32], tmp: &mut Vec<T>) {
-            tmp.clear();
-            tmp.extend(perm.iter().map(|&p| v[p as usize]));
-            v[..perm.len()].copy_from_slice(tmp);
-        }
+        let homes = || cuts.homes(perm.len().div_ceil(CHUNK));
+        let floats = |v: &mut [f64], tmp: &mut Vec<f64>| apply(v, perm, tmp, homes);
         let s = scratch;
-        apply(&mut self.x, perm, &mut s.f);
-        apply(&mut self.y, perm, &mut s.f);
-        apply(&mut self.vx, perm, &mut s.f);
-        apply(&mut self.vy, perm, &mut s.f);
-        apply(&mut self.omega, perm, &mut s.f);
-        apply(&mut self.fx, perm, &mut s.f);
-        apply(&mut self.fy, perm, &mut s.f);
-        apply(&mut self.tq, perm, &mut s.f);
-        apply(&mut self.x_ref, perm, &mut s.f);
-        apply(&mut self.y_ref, perm, &mut s.f);
-        apply(&mut self.wall_xi, perm, &mut s.w);
-        apply(&mut self.id, perm, &mut s.u);
-        apply(&mut self.untouched, perm, &mut s.b);
-        apply(&mut self.frozen, perm, &mut s.b);
-        apply(&mut self.mobile, perm, &mut s.b);
+        floats(&mut self.x, &mut s.f);
+        floats(&mut self.y, &mut s.f);
+        floats(&mut self.vx, &mut s.f);
+        floats(&mut self.vy, &mut s.f);
+        floats(&mut self.omega, &mut s.f);
+        floats(&mut self.fx, &mut s.f);
+        floats(&mut self.fy, &mut s.f);
+        floats(&mut self.tq, &mut s.f);
+        floats(&mut self.x_ref, &mut s.f);
+        floats(&mut self.y_ref, &mut s.f);
+        apply(&mut self.wall_xi, perm, &mut s.w, homes);
+        apply(&mut self.id, perm, &mut s.u, homes);
+        apply(&mut self.untouched, perm, &mut s.b, homes);
+        apply(&mut self.frozen, perm, &mut s.b, homes);
+        apply(&mut self.mobile, perm, &mut s.b, homes);
     }
 
     /// Index of the disc with stable id `id`, if present (linear search; for tests and tools).
@@ -226,4 +226,30 @@ pub struct PermuteScratch {
     w: Vec<[f64; N_WALLS]>,
     u: Vec<u32>,
     b: Vec<bool>,
+}
+
+/// `v[..perm.len()]` reordered so that new entry k is old entry `perm[k]`, through `tmp`, by the
+/// team in chunks of [`CHUNK`] entries (`homes` the members' runs of chunks).
+fn apply<T: Copy + Send + Sync, H: Iterator<Item = std::ops::Range<usize>>>(
+    v: &mut [T],
+    perm: &[u32],
+    tmp: &mut Vec<T>,
+    homes: impl Fn() -> H,
+) {
+    let Some(&fill) = v.first() else {
+        return;
+    };
+    let len = perm.len();
+    tmp.clear();
+    tmp.resize(len, fill);
+    let from = &*v;
+    team::run_homed(Strided::chunks(&mut tmp[..], CHUNK), homes(), |c, t| {
+        for (d, &p) in t.iter_mut().zip(&perm[c * CHUNK..]) {
+            *d = from[p as usize];
+        }
+    });
+    let tmp = &tmp[..];
+    team::run_homed(Strided::chunks(&mut v[..len], CHUNK), homes(), |c, d| {
+        d.copy_from_slice(&tmp[c * CHUNK..c * CHUNK + d.len()]);
+    });
 }

@@ -276,7 +276,8 @@ impl Pipeline {
         // reset too, so the span checks them against the kept rows.
         let span = match cause {
             Some(Stale::SpreadMobile | Stale::Frontier) => {
-                w.neighbors.partial_span(&w.particles, limit, period)
+                w.neighbors
+                    .partial_span(&w.particles, limit, period, &self.cuts)
             }
             _ => crate::neighbor::Span::FULL,
         };
@@ -312,13 +313,14 @@ impl Pipeline {
             &mut self.records,
             &self.cuts,
         );
-        check_escape(w)?;
+        check_escape(w, &self.cuts)?;
         w.walls.rebuild(
             &w.particles,
             w.book.tail,
             &w.target,
             w.params.disc.radius(),
             (w.neighbors.skin, skin_m),
+            &self.cuts,
         );
         w.target.y_ref = w.target.y;
         self.counters.rebuilds += 1;
@@ -527,7 +529,7 @@ fn disturbed(w: &World) -> (f64, crate::math::Vec2) {
 /// checked by the overlap guard in the force pass. So a disc has escaped only once its centre is
 /// farther past the surface than that guard allows (max_overlap_fraction·D − R): it then cannot
 /// have been checked against the plane.
-fn check_escape(w: &World) -> Result<(), DemError> {
+fn check_escape(w: &World, cuts: &Cuts) -> Result<(), DemError> {
     use crate::boundary::Lateral;
     let p = &w.particles;
     let margin =
@@ -537,22 +539,29 @@ fn check_escape(w: &World) -> Result<(), DemError> {
         Lateral::Walls { width } => Some(width),
         _ => None,
     };
-    // The tail is frozen, above the frontier and clear of the side walls.
-    for i in 0..w.book.tail.min(p.n_local) {
-        let through = if p.y[i] < yt {
-            "the target"
+    let through = |i: usize| {
+        if p.y[i] < yt {
+            Some("the target")
         } else if width.is_some_and(|wd| p.x[i] < -margin || p.x[i] > wd + margin) {
-            "a side wall"
+            Some("a side wall")
         } else {
-            continue;
-        };
-        return Err(DemError::Escaped {
+            None
+        }
+    };
+    // The tail is frozen, above the frontier and clear of the side walls. The first escaped
+    // disc by index, by the team.
+    let n = w.book.tail.min(p.n_local);
+    let first = team::first_where(n, CHUNK, cuts.homes(n.div_ceil(CHUNK)), |i| {
+        through(i).is_some()
+    });
+    match first.and_then(|i| through(i).map(|t| (i, t))) {
+        Some((i, through)) => Err(DemError::Escaped {
             step: w.step,
             id: p.id[i],
             x: p.x[i],
             y: p.y[i],
             through,
-        });
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }

@@ -9,7 +9,7 @@ use crate::contact::ContactModel;
 use crate::math::Vec2;
 use crate::neighbor::CHUNK;
 use crate::particles::{Particles, N_WALLS, WALL_LEFT, WALL_RIGHT, WALL_TARGET};
-use crate::team::Runs;
+use crate::team::{self, Cuts, Each, Runs};
 
 /// Side walls and target contact models with their candidate discs.
 #[derive(Clone, Debug)]
@@ -30,6 +30,10 @@ pub struct Walls {
     /// Per list: each candidate's x2 force on its plane in the last pass [N] (+0 when not
     /// touching), summed in list order by the leader.
     pushes: [Vec<f64>; 3],
+    /// Scratch of [`Walls::rebuild`]: each chunk's candidates per list, and where each chunk's
+    /// begin in each list.
+    counts: Vec<[u32; 3]>,
+    starts: [Vec<u32>; 3],
 }
 
 /// What the planes did in one force evaluation.
@@ -58,6 +62,8 @@ impl Walls {
             bounds: Default::default(),
             bounds_for: usize::MAX,
             pushes: Default::default(),
+            counts: Vec::new(),
+            starts: Default::default(),
         }
     }
 
@@ -72,29 +78,74 @@ impl Walls {
         target: &Target,
         radius: f64,
         skins: (f64, f64),
+        cuts: &Cuts,
     ) {
-        self.near_target.clear();
-        self.near_left.clear();
-        self.near_right.clear();
         self.bounds_for = usize::MAX;
         let reaches = [radius + skins.0, radius + skins.1];
         let n = n.min(p.n_local);
-        for i in 0..n {
-            if p.y_ref[i] - target.y < reaches[p.mobile[i] as usize] {
-                self.near_target.push(i as u32);
-            }
-        }
-        if let Lateral::Walls { width } = self.lateral {
-            for i in 0..n {
-                let reach = reaches[p.mobile[i] as usize];
-                if p.x_ref[i] < reach {
-                    self.near_left.push(i as u32);
+        let width = match self.lateral {
+            Lateral::Walls { width } => Some(width),
+            _ => None,
+        };
+        // Disc i's membership of the three lists.
+        let near = |i: usize| {
+            let reach = reaches[p.mobile[i] as usize];
+            let (left, right) = match width {
+                Some(w) => (p.x_ref[i] < reach, w - p.x_ref[i] < reach),
+                None => (false, false),
+            };
+            [p.y_ref[i] - target.y < reach, left, right]
+        };
+        // By the team, in index order: each chunk's counts, where each chunk's candidates
+        // begin in each list, then the lists filled chunk by chunk.
+        let nchunks = n.div_ceil(CHUNK);
+        let chunk = |c: usize| c * CHUNK..((c + 1) * CHUNK).min(n);
+        self.counts.clear();
+        self.counts.resize(nchunks, [0; 3]);
+        team::run_homed(
+            Each::new(&mut self.counts),
+            cuts.homes(nchunks),
+            |c, count| {
+                for i in chunk(c) {
+                    for (k, hit) in near(i).into_iter().enumerate() {
+                        count[k] += hit as u32;
+                    }
                 }
-                if width - p.x_ref[i] < reach {
-                    self.near_right.push(i as u32);
+            },
+        );
+        let lists = [
+            &mut self.near_target,
+            &mut self.near_left,
+            &mut self.near_right,
+        ];
+        for (k, (list, starts)) in lists.into_iter().zip(&mut self.starts).enumerate() {
+            starts.clear();
+            starts.push(0);
+            let mut total = 0;
+            for count in &self.counts {
+                total += count[k];
+                starts.push(total);
+            }
+            list.clear();
+            list.resize(total as usize, 0);
+        }
+        let parts = (
+            Runs::new(&mut self.near_target, &self.starts[0]),
+            Runs::new(&mut self.near_left, &self.starts[1]),
+            Runs::new(&mut self.near_right, &self.starts[2]),
+        );
+        team::run_homed(parts, cuts.homes(nchunks), |c, lists| {
+            let lists = <[&mut [u32]; 3]>::from(lists);
+            let mut at = [0; 3];
+            for i in chunk(c) {
+                for (k, hit) in near(i).into_iter().enumerate() {
+                    if hit {
+                        lists[k][at[k]] = i as u32;
+                        at[k] += 1;
+                    }
                 }
             }
-        }
+        });
     }
 
     /// Ready a pass of the plane contacts over discs `0..n`, the active ones (the candidates

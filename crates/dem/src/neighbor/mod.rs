@@ -289,7 +289,7 @@ impl NeighborList {
         self.agitated_above(p, lo, n, if longer { motion.floor } else { f64::INFINITY });
         if sorted {
             // The tail keeps its places (it is in cell order from an earlier re-sort).
-            p.permute(&self.perm, &mut self.permute);
+            p.permute(&self.perm, &mut self.permute, cuts);
         }
         // The kept discs keep their flags (none is frozen when the span comes from
         // `partial_span`; counted all the same).

@@ -10,6 +10,7 @@
 
 use super::{NeighborList, CHUNK};
 use crate::particles::Particles;
+use crate::team::{self, Cuts, Indices};
 
 /// A partial rebuild ([`NeighborList::partial_span`]) keeps the rows of the discs below the
 /// first one that is mobile, frozen or has moved more than this fraction of the quiet skin since
@@ -74,7 +75,7 @@ impl NeighborList {
     /// The front and the free stream sit at the top of the cell-ordered store, so on a
     /// compacted column only a band at its top is rebuilt. [`Span::FULL`] when the next rebuild
     /// re-sorts or no row can be kept. Deterministic (scans in index order).
-    pub fn partial_span(&self, p: &Particles, n: usize, period: Option<f64>) -> Span {
+    pub fn partial_span(&self, p: &Particles, n: usize, period: Option<f64>, cuts: &Cuts) -> Span {
         let n = n.min(p.n_local);
         if !self.can_keep_rows(p.n_local) {
             return Span::FULL;
@@ -82,34 +83,43 @@ impl NeighborList {
         let cut = self.diameter + self.mobile_skin(period);
         let t = PARTIAL_MOVED * self.skin;
         let t2 = t * t;
-        let first = (0..n)
-            .find(|&i| {
-                let (dx, dy) = (p.x[i] - p.x_ref[i], p.y[i] - p.y_ref[i]);
-                let d2 = dx * dx + dy * dy;
-                // A NaN displacement counts as moved.
-                p.mobile[i] || p.frozen[i] || d2 > t2 || d2.is_nan()
-            })
-            .unwrap_or(n);
+        // Each pass by the team, over fixed chunks: a first index and a minimum, the same
+        // whatever the team.
+        let homes = |count: usize| cuts.homes(count.div_ceil(CHUNK));
+        let first = team::first_where(n, CHUNK, homes(n), |i| {
+            let (dx, dy) = (p.x[i] - p.x_ref[i], p.y[i] - p.y_ref[i]);
+            let d2 = dx * dx + dy * dy;
+            // A NaN displacement counts as moved.
+            p.mobile[i] || p.frozen[i] || d2 > t2 || d2.is_nan()
+        })
+        .unwrap_or(n);
         // (Discs still frozen from the last rebuild, those leaving the tail included, count as
         // moved: `first` is below them, and `bottom` holds them.)
         // Reset from the first such disc's chunk on; the lowest of them, now.
         let cm = first / CHUNK;
-        let bottom = p.y[cm * CHUNK..n]
-            .iter()
-            .fold(f64::INFINITY, |a, &y| a.min(y));
+        let low = cm * CHUNK;
+        let bottom = team::run_homed_fold(
+            Indices((n - low).div_ceil(CHUNK)),
+            homes(n - low),
+            || f64::INFINITY,
+            |b, c, ()| {
+                let r = low + c * CHUNK..(low + (c + 1) * CHUNK).min(n);
+                *b = p.y[r].iter().fold(*b, |a, &y| a.min(y));
+            },
+            f64::min,
+        );
         // Rows of chunks up to c list partners below `end` chunks, which must all keep their
         // references, and their discs' references may lie no higher than a cutoff below the
-        // lowest reset disc.
-        let (mut c0, mut end, mut top) = (0, 0, f64::NEG_INFINITY);
-        for (c, chunk) in self.chunks[..cm].iter().enumerate() {
-            end = end.max(c + chunk.reach as usize + 1);
-            let r = c * CHUNK..(c + 1) * CHUNK;
-            top = p.y_ref[r].iter().fold(top, |a, &y| a.max(y));
-            if end > cm || top + cut > bottom {
-                break;
-            }
-            c0 = c + 1;
-        }
+        // lowest reset disc: the rows are kept up to the first chunk that lists a partner from
+        // chunk `cm` on or holds a reference within a cutoff of `bottom` (the running maximum
+        // of the references passes a bound first at a chunk whose own maximum does).
+        let breaks = |c: usize| {
+            let top = p.y_ref[c * CHUNK..(c + 1) * CHUNK]
+                .iter()
+                .fold(f64::NEG_INFINITY, |a, &y| a.max(y));
+            c + self.chunks[c].reach as usize + 1 > cm || top + cut > bottom
+        };
+        let c0 = team::first_where(cm, 1, cuts.homes(cm), breaks).unwrap_or(cm);
         if c0 == 0 {
             return Span::FULL;
         }

@@ -19,7 +19,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 mod parts;
 mod signal;
 
-pub(crate) use parts::{chunked, Each, Parts, Runs, Strided};
+pub(crate) use parts::{chunked, Each, Indices, Parts, Runs, Strided};
 use signal::Bell;
 
 /// A task as the members see it: member t calls it with t.
@@ -413,6 +413,34 @@ fn team_of_caller() -> Option<(Arc<Team>, usize)> {
         .filter(|&(_, m)| m > 1)
 }
 
+/// The first index of `0..n` for which `test` holds, by the team in fixed chunks of `chunk`
+/// indices (each member first its home runs of chunks, `homes`); the same whatever the team.
+pub fn first_where(
+    n: usize,
+    chunk: usize,
+    homes: impl IntoIterator<Item = Range<usize>>,
+    test: impl Fn(usize) -> bool + Sync,
+) -> Option<usize> {
+    run_homed_fold(
+        Indices(n.div_ceil(chunk)),
+        homes,
+        || None,
+        |found: &mut Option<usize>, c, ()| {
+            // A member's parts come in no fixed order (its home run, then others'): search a
+            // chunk only if it lies below what this member has found.
+            if found.is_none_or(|f| c * chunk < f) {
+                if let Some(i) = (c * chunk..((c + 1) * chunk).min(n)).find(|&i| test(i)) {
+                    *found = Some(i);
+                }
+            }
+        },
+        |a, b| match (a, b) {
+            (Some(i), Some(j)) => Some(i.min(j)),
+            (i, j) => i.or(j),
+        },
+    )
+}
+
 /// Run `f(i, part i)` for every part of `parts`. Member t of the team first runs the parts of
 /// its home run `homes[t]` (consecutive runs cutting `0..parts.count()`), front to back; once
 /// out of its own it takes what is left of the others', from the back of the fullest. So while
@@ -600,6 +628,30 @@ mod tests {
                 })
             });
             assert!(counts.iter().all(|&k| k == parts));
+        }
+    }
+
+    #[test]
+    fn first_where_finds_the_first_index_whatever_the_team() {
+        // Hits at 37, 38 and 150 of 200 indices in chunks of 8 (25 chunks), the members' homes
+        // cut unevenly so that a member may take chunks below the one it found first.
+        let hits = |i: usize| i == 37 || i == 38 || i == 150;
+        for threads in [1, 2, 3] {
+            let found = with_team(threads, || {
+                (0..50)
+                    .map(|_| {
+                        let homes = [0..2, 2..20, 20..25];
+                        let all = first_where(200, 8, homes, hits);
+                        let none = first_where(200, 8, [0..25], |_| false);
+                        let tail = first_where(151, 8, [0..1, 1..19], |i| i >= 150);
+                        (all, none, tail)
+                    })
+                    .collect::<Vec<_>>()
+            });
+            assert!(
+                found.iter().all(|&f| f == (Some(37), None, Some(150))),
+                "{threads} threads: {found:?}"
+            );
         }
     }
 

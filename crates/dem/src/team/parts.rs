@@ -100,6 +100,20 @@ impl<P: Parts> Parts for Option<P> {
     }
 }
 
+/// The indices `0..n` with nothing to hand out, for the loops that only read (a search, a
+/// minimum).
+pub struct Indices(pub usize);
+
+impl Parts for Indices {
+    type Item = ();
+
+    fn count(&self) -> usize {
+        self.0
+    }
+
+    unsafe fn part(&self, _: usize) {}
+}
+
 /// Each element of a mutable slice as a part of its own.
 pub struct Each<'a, T>(Strided<'a, T>);
 
