@@ -240,7 +240,7 @@ fn apply<T: Copy + Send + Sync, H: Iterator<Item = std::ops::Range<usize>>>(
         return;
     };
     let len = perm.len();
-    tmp.clear();
+    // Every entry is overwritten below: only a longer scratch needs its new entries filled.
     tmp.resize(len, fill);
     let from = &*v;
     team::run_homed(Strided::chunks(&mut tmp[..], CHUNK), homes(), |c, t| {

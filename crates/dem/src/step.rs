@@ -276,8 +276,7 @@ impl Pipeline {
         // reset too, so the span checks them against the kept rows.
         let span = match cause {
             Some(Stale::SpreadMobile | Stale::Frontier) => {
-                w.neighbors
-                    .partial_span(&w.particles, limit, period, &self.cuts)
+                w.neighbors.partial_span(&w.particles, limit, period)
             }
             _ => crate::neighbor::Span::FULL,
         };
@@ -313,14 +312,13 @@ impl Pipeline {
             &mut self.records,
             &self.cuts,
         );
-        check_escape(w, &self.cuts)?;
+        check_escape(w)?;
         w.walls.rebuild(
             &w.particles,
             w.book.tail,
             &w.target,
             w.params.disc.radius(),
             (w.neighbors.skin, skin_m),
-            &self.cuts,
         );
         w.target.y_ref = w.target.y;
         self.counters.rebuilds += 1;
@@ -529,7 +527,7 @@ fn disturbed(w: &World) -> (f64, crate::math::Vec2) {
 /// checked by the overlap guard in the force pass. So a disc has escaped only once its centre is
 /// farther past the surface than that guard allows (max_overlap_fraction·D − R): it then cannot
 /// have been checked against the plane.
-fn check_escape(w: &World, cuts: &Cuts) -> Result<(), DemError> {
+fn check_escape(w: &World) -> Result<(), DemError> {
     use crate::boundary::Lateral;
     let p = &w.particles;
     let margin =
@@ -551,9 +549,7 @@ fn check_escape(w: &World, cuts: &Cuts) -> Result<(), DemError> {
     // The tail is frozen, above the frontier and clear of the side walls. The first escaped
     // disc by index, by the team.
     let n = w.book.tail.min(p.n_local);
-    let first = team::first_where(n, CHUNK, cuts.homes(n.div_ceil(CHUNK)), |i| {
-        through(i).is_some()
-    });
+    let first = team::first_where(n, team::LIGHT, |i| through(i).is_some());
     match first.and_then(|i| through(i).map(|t| (i, t))) {
         Some((i, through)) => Err(DemError::Escaped {
             step: w.step,

@@ -9,7 +9,7 @@ use crate::contact::ContactModel;
 use crate::math::Vec2;
 use crate::neighbor::CHUNK;
 use crate::particles::{Particles, N_WALLS, WALL_LEFT, WALL_RIGHT, WALL_TARGET};
-use crate::team::{self, Cuts, Each, Runs};
+use crate::team::{self, Each, Runs};
 
 /// Side walls and target contact models with their candidate discs.
 #[derive(Clone, Debug)]
@@ -30,7 +30,7 @@ pub struct Walls {
     /// Per list: each candidate's x2 force on its plane in the last pass [N] (+0 when not
     /// touching), summed in list order by the leader.
     pushes: [Vec<f64>; 3],
-    /// Scratch of [`Walls::rebuild`]: each chunk's candidates per list, and where each chunk's
+    /// Scratch of [`Walls::rebuild`]: each part's candidates per list, and where each part's
     /// begin in each list.
     counts: Vec<[u32; 3]>,
     starts: [Vec<u32>; 3],
@@ -78,7 +78,6 @@ impl Walls {
         target: &Target,
         radius: f64,
         skins: (f64, f64),
-        cuts: &Cuts,
     ) {
         self.bounds_for = usize::MAX;
         let reaches = [radius + skins.0, radius + skins.1];
@@ -96,20 +95,21 @@ impl Walls {
             };
             [p.y_ref[i] - target.y < reach, left, right]
         };
-        // By the team, in index order: each chunk's counts, where each chunk's candidates
-        // begin in each list, then the lists filled chunk by chunk.
-        let nchunks = n.div_ceil(CHUNK);
-        let chunk = |c: usize| c * CHUNK..((c + 1) * CHUNK).min(n);
+        // By the team, in index order: each part's counts, where each part's candidates begin
+        // in each list, then the lists filled part by part (the parts with none skipped).
+        let nparts = n.div_ceil(team::LIGHT);
+        let part = |c: usize| c * team::LIGHT..((c + 1) * team::LIGHT).min(n);
         self.counts.clear();
-        self.counts.resize(nchunks, [0; 3]);
+        self.counts.resize(nparts, [0; 3]);
         team::run_homed(
             Each::new(&mut self.counts),
-            cuts.homes(nchunks),
+            team::even(nparts),
             |c, count| {
-                for i in chunk(c) {
-                    for (k, hit) in near(i).into_iter().enumerate() {
-                        count[k] += hit as u32;
-                    }
+                for i in part(c) {
+                    let [t, l, r] = near(i);
+                    count[0] += t as u32;
+                    count[1] += l as u32;
+                    count[2] += r as u32;
                 }
             },
         );
@@ -134,10 +134,13 @@ impl Walls {
             Runs::new(&mut self.near_left, &self.starts[1]),
             Runs::new(&mut self.near_right, &self.starts[2]),
         );
-        team::run_homed(parts, cuts.homes(nchunks), |c, lists| {
-            let lists = <[&mut [u32]; 3]>::from(lists);
+        team::run_homed(parts, team::even(nparts), |c, (t, l, r)| {
+            let lists = [t, l, r];
+            if lists.iter().all(|l| l.is_empty()) {
+                return;
+            }
             let mut at = [0; 3];
-            for i in chunk(c) {
+            for i in part(c) {
                 for (k, hit) in near(i).into_iter().enumerate() {
                     if hit {
                         lists[k][at[k]] = i as u32;

@@ -10,7 +10,7 @@
 
 use super::{NeighborList, CHUNK};
 use crate::particles::Particles;
-use crate::team::{self, Cuts, Indices};
+use crate::team::{self, Indices};
 
 /// A partial rebuild ([`NeighborList::partial_span`]) keeps the rows of the discs below the
 /// first one that is mobile, frozen or has moved more than this fraction of the quiet skin since
@@ -75,7 +75,7 @@ impl NeighborList {
     /// The front and the free stream sit at the top of the cell-ordered store, so on a
     /// compacted column only a band at its top is rebuilt. [`Span::FULL`] when the next rebuild
     /// re-sorts or no row can be kept. Deterministic (scans in index order).
-    pub fn partial_span(&self, p: &Particles, n: usize, period: Option<f64>, cuts: &Cuts) -> Span {
+    pub fn partial_span(&self, p: &Particles, n: usize, period: Option<f64>) -> Span {
         let n = n.min(p.n_local);
         if !self.can_keep_rows(p.n_local) {
             return Span::FULL;
@@ -83,10 +83,9 @@ impl NeighborList {
         let cut = self.diameter + self.mobile_skin(period);
         let t = PARTIAL_MOVED * self.skin;
         let t2 = t * t;
-        // Each pass by the team, over fixed chunks: a first index and a minimum, the same
+        // Each pass by the team, over fixed parts: a first index and a minimum, the same
         // whatever the team.
-        let homes = |count: usize| cuts.homes(count.div_ceil(CHUNK));
-        let first = team::first_where(n, CHUNK, homes(n), |i| {
+        let first = team::first_where(n, team::LIGHT, |i| {
             let (dx, dy) = (p.x[i] - p.x_ref[i], p.y[i] - p.y_ref[i]);
             let d2 = dx * dx + dy * dy;
             // A NaN displacement counts as moved.
@@ -98,12 +97,13 @@ impl NeighborList {
         // Reset from the first such disc's chunk on; the lowest of them, now.
         let cm = first / CHUNK;
         let low = cm * CHUNK;
+        let parts = (n - low).div_ceil(team::LIGHT);
         let bottom = team::run_homed_fold(
-            Indices((n - low).div_ceil(CHUNK)),
-            homes(n - low),
+            Indices(parts),
+            team::even(parts),
             || f64::INFINITY,
             |b, c, ()| {
-                let r = low + c * CHUNK..(low + (c + 1) * CHUNK).min(n);
+                let r = low + c * team::LIGHT..(low + (c + 1) * team::LIGHT).min(n);
                 *b = p.y[r].iter().fold(*b, |a, &y| a.min(y));
             },
             f64::min,
@@ -119,7 +119,7 @@ impl NeighborList {
                 .fold(f64::NEG_INFINITY, |a, &y| a.max(y));
             c + self.chunks[c].reach as usize + 1 > cm || top + cut > bottom
         };
-        let c0 = team::first_where(cm, 1, cuts.homes(cm), breaks).unwrap_or(cm);
+        let c0 = team::first_where(cm, 16, breaks).unwrap_or(cm);
         if c0 == 0 {
             return Span::FULL;
         }

@@ -413,17 +413,25 @@ fn team_of_caller() -> Option<(Arc<Team>, usize)> {
         .filter(|&(_, m)| m > 1)
 }
 
-/// The first index of `0..n` for which `test` holds, by the team in fixed chunks of `chunk`
-/// indices (each member first its home runs of chunks, `homes`); the same whatever the team.
-pub fn first_where(
-    n: usize,
-    chunk: usize,
-    homes: impl IntoIterator<Item = Range<usize>>,
-    test: impl Fn(usize) -> bool + Sync,
-) -> Option<usize> {
+/// Indices per part of the light passes over every disc that only read or filter
+/// ([`first_where`], the planes' candidate lists): 16 chunks, so that claiming a part (an
+/// atomic operation) costs little beside the part's work.
+pub const LIGHT: usize = 16 * crate::neighbor::CHUNK;
+
+/// `count` parts cut evenly among the calling thread's team: home runs for passes whose parts
+/// cost alike and whose data no member holds in its cache.
+pub fn even(count: usize) -> impl Iterator<Item = Range<usize>> + Clone {
+    let m = members();
+    (0..m).map(move |t| t * count / m..(t + 1) * count / m)
+}
+
+/// The first index of `0..n` for which `test` holds, by the team in fixed parts of `chunk`
+/// indices cut evenly among the members; the same whatever the team.
+pub fn first_where(n: usize, chunk: usize, test: impl Fn(usize) -> bool + Sync) -> Option<usize> {
+    let parts = n.div_ceil(chunk);
     run_homed_fold(
-        Indices(n.div_ceil(chunk)),
-        homes,
+        Indices(parts),
+        even(parts),
         || None,
         |found: &mut Option<usize>, c, ()| {
             // A member's parts come in no fixed order (its home run, then others'): search a
@@ -633,17 +641,16 @@ mod tests {
 
     #[test]
     fn first_where_finds_the_first_index_whatever_the_team() {
-        // Hits at 37, 38 and 150 of 200 indices in chunks of 8 (25 chunks), the members' homes
-        // cut unevenly so that a member may take chunks below the one it found first.
+        // Hits at 37, 38 and 150 of 200 indices in parts of 8 (25 parts); a member that runs
+        // out of its own parts takes others' from the back, below the one it found first.
         let hits = |i: usize| i == 37 || i == 38 || i == 150;
         for threads in [1, 2, 3] {
             let found = with_team(threads, || {
                 (0..50)
                     .map(|_| {
-                        let homes = [0..2, 2..20, 20..25];
-                        let all = first_where(200, 8, homes, hits);
-                        let none = first_where(200, 8, [0..25], |_| false);
-                        let tail = first_where(151, 8, [0..1, 1..19], |i| i >= 150);
+                        let all = first_where(200, 8, hits);
+                        let none = first_where(200, 8, |_| false);
+                        let tail = first_where(151, 8, |i| i >= 150);
                         (all, none, tail)
                     })
                     .collect::<Vec<_>>()
