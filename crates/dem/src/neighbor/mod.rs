@@ -241,8 +241,8 @@ impl NeighborList {
 
     /// Re-bin (and at every [`SORT_EVERY`]-th rebuild re-sort the particles by cell) and rebuild
     /// the list, carrying each pair's tangential history across (through the re-sort's
-    /// permutation, see `contact/history.rs`). `period` is the
-    /// lateral period for periodic sides (positions are wrapped into [0, period) first).
+    /// permutation, see `contact/history.rs`). `period` is the lateral period for periodic
+    /// sides (positions are wrapped into [0, period) first).
     /// Untouched discs above `frozen_above` [m] are frozen: they get no entries and appear in no
     /// one's entries. The other discs are mobile when their velocity differs from the
     /// reference by more than [`NeighborList::mobile_speed`] times |free − reference|, or when
